@@ -1,0 +1,1 @@
+"""Gymnasium environments: the quadruped, its gait, leg kinematics and robot specs."""

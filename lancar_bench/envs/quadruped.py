@@ -1,0 +1,356 @@
+"""``lancar_bench/Quadruped-v0``: a 12-DOF quadruped trotting over terrain-dependent ground."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping
+from importlib import resources
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import pybullet_data
+from gymnasium import spaces
+
+from lancar_bench.envs.bullet import BulletWorld, pybullet
+from lancar_bench.envs.gait import TrotGait
+from lancar_bench.envs.kinematics import inverse_kinematics
+from lancar_bench.envs.robot_spec import NUM_LEGS, RobotSpec, load_robot_spec
+from lancar_bench.terrain import Terrain, contact_dynamics
+
+CONTROL_DT = 0.01  # s: the policy and the gait run at 100 Hz
+GRAVITY = 9.81
+ACTION_DIM = 14
+OBS_DIM = 16
+REWARD_TERMS = ("distance", "progress", "roll_pitch", "body_rates", "drift")
+REWARD_MODES: dict[str, dict[str, float]] = tomllib.loads(
+    (resources.files("lancar_bench.envs") / "rewards.toml").read_text()
+)
+# Index ranges of the observation vector, for readers and wrappers.
+OBS_SLICES = {
+    "roll_pitch": slice(0, 2),
+    "angular_velocity": slice(2, 5),
+    "linear_acceleration": slice(5, 8),
+    "leg_phases": slice(8, 12),
+    "foot_contacts": slice(12, 16),
+}
+_IMU = slice(0, 8)  # the noisy sensor readings; phases and contacts are exact
+_BELOW_ONE = np.float32(1.0) - np.finfo(np.float32).epsneg  # phases stay in [0, 1) in float32
+# Sensor ranges of a typical legged-robot IMU; readings saturate there, as real ones do.
+GYRO_RANGE = math.radians(2000.0)  # rad/s
+ACCEL_RANGE = 16 * GRAVITY  # m/s^2
+
+
+class QuadrupedEnv(gym.Env):
+    """A quadruped trotting forward in PyBullet over ground whose contacts come from a terrain.
+
+    ## Description
+    A trot generator (Bezier swing, sinusoidal stance) sets each foot's target 100 times a
+    second and an analytic leg IK turns the targets into 12 joint position commands. The policy
+    modulates the gait; with the zero action the robot walks forward open-loop. This plays the
+    role of spot-mini-mini v2.1.0 in the LANCAR paper, on a real robot model from
+    ``pybullet_data`` (Unitree A1 by default).
+
+    ## Action space
+    ``Box(-1, 1, (14,))``: ``[0]`` clearance-height modulation (× ``clearance_scale`` m),
+    ``[1]`` penetration-depth modulation (× ``penetration_scale`` m), ``[2:14]`` per-leg
+    (x, y, z) foot-position residuals in leg order FR, FL, RR, RL (× ``residual_scale`` m).
+    The scales are in the robot spec (``lancar_bench/envs/robots/a1.toml``).
+
+    ## Observation space
+    ``Box((16,))``: roll, pitch (rad, ±π); body angular velocity (3, rad/s, body frame,
+    saturating at ±2000 °/s); body linear acceleration as an accelerometer reads it (3, m/s²,
+    body frame, gravity included, saturating at ±16 g); the four leg phases in [0, 1) (stance
+    first, then swing); the four foot contacts (0 or 1).
+
+    ## Rewards
+    Per step, the weighted terms of ``rewards.toml`` for ``reward_mode``: ``"paper"`` (default)
+    is the paper's J: x distance from the start at this step − 10·(|roll|+|pitch|) −
+    0.03·(|ω_x|+|ω_y|); ``"progress"`` uses forward speed in place of distance and adds a
+    lateral-drift penalty. Each weighted term is in ``info["reward_<term>"]``.
+
+    ## Episode end
+    Terminates when the robot falls (tilt over ``max_tilt`` or base under ``min_height``, from
+    the robot spec). Truncation at ``max_episode_steps`` (5000) is the registry's TimeLimit.
+
+    ## Terrain
+    ``reset(options={"terrain": {...}})`` with any subset of the five properties of
+    :data:`lancar_bench.terrain.PROPERTY_SPACE`; missing ones take their nominal value.
+    Unknown keys or out-of-range values raise ``ValueError``.
+
+    ## Arguments
+    ======================= ======== ==========================================================
+    argument                default  meaning
+    ======================= ======== ==========================================================
+    ``robot``               "a1"     robot spec name (or path to a spec TOML)
+    ``terrain``             None     default terrain when ``reset`` gets none (None: nominal)
+    ``reward_mode``         "paper"  ``"paper"`` or ``"progress"``
+    ``physics_substeps``    8        physics steps per 0.01 s control step
+    ``solver_iterations``   20       PyBullet constraint-solver iterations per physics step
+    ``obs_noise_std``       0.0      std of Gaussian noise on the 8 IMU readings
+    ``reset_noise_scale``   0.02     uniform noise (rad) on the initial joint angles
+    ``render_mode``         None     ``"rgb_array"`` renders with TinyRenderer (no GPU)
+    ``render_size``         (320,    width, height of rendered frames
+                            240)
+    ======================= ======== ==========================================================
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": int(1 / CONTROL_DT)}
+
+    def __init__(
+        self,
+        robot: str = "a1",
+        terrain: Mapping[str, float] | None = None,
+        reward_mode: str = "paper",
+        physics_substeps: int = 8,
+        solver_iterations: int = 20,
+        obs_noise_std: float = 0.0,
+        reset_noise_scale: float = 0.02,
+        render_mode: str | None = None,
+        render_size: tuple[int, int] = (320, 240),
+    ) -> None:
+        if reward_mode not in REWARD_MODES:
+            raise ValueError(
+                f"unknown reward_mode {reward_mode!r}; valid modes are {', '.join(REWARD_MODES)}"
+            )
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"unknown render_mode {render_mode!r}; valid: rgb_array or None")
+        if physics_substeps < 1 or solver_iterations < 1:
+            raise ValueError("physics_substeps and solver_iterations must be at least 1")
+        self.spec_robot: RobotSpec = load_robot_spec(robot)
+        self.default_terrain = Terrain.from_mapping(terrain)
+        self.reward_mode = reward_mode
+        weights = REWARD_MODES[reward_mode]
+        self.reward_weights = {term: float(weights.get(term, 0.0)) for term in REWARD_TERMS}
+        self.physics_substeps = int(physics_substeps)
+        self.solver_iterations = int(solver_iterations)
+        self.obs_noise_std = float(obs_noise_std)
+        self.reset_noise_scale = float(reset_noise_scale)
+        self.render_mode = render_mode
+        self.render_size = render_size
+
+        self.action_space = spaces.Box(-1.0, 1.0, (ACTION_DIM,), dtype=np.float32)
+        high = np.empty(OBS_DIM, dtype=np.float32)
+        high[OBS_SLICES["roll_pitch"]] = math.pi
+        high[OBS_SLICES["angular_velocity"]] = GYRO_RANGE
+        high[OBS_SLICES["linear_acceleration"]] = ACCEL_RANGE
+        low = -high
+        self._imu_low, self._imu_high = low[_IMU].copy(), high[_IMU].copy()
+        low[OBS_SLICES["leg_phases"]] = 0.0
+        high[OBS_SLICES["leg_phases"]] = 1.0
+        low[OBS_SLICES["foot_contacts"]] = 0.0
+        high[OBS_SLICES["foot_contacts"]] = 1.0
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+
+        self.gait = TrotGait(self.spec_robot.gait)
+        self._lateral_offsets = self.spec_robot.lateral_signs * self.spec_robot.hip_offset
+        self._nominal_feet = self.spec_robot.nominal_feet()
+        self._client: BulletWorld | None = None
+        self.terrain = self.default_terrain
+
+    # ------------------------------------------------------------------ simulation set-up
+    def _build_world(self) -> None:
+        """Connect PyBullet, load ground and robot once, and snapshot the initial state."""
+        client = BulletWorld()
+        client.setAdditionalSearchPath(pybullet_data.getDataPath())
+        client.setGravity(0, 0, -GRAVITY)
+        client.setPhysicsEngineParameter(
+            fixedTimeStep=CONTROL_DT / self.physics_substeps,
+            numSolverIterations=self.solver_iterations,
+            numSubSteps=0,
+            deterministicOverlappingPairs=1,
+        )
+        spec = self.spec_robot
+        self._ground = client.loadURDF("plane.urdf")
+        standing = self._stand_angles()
+        self._robot = client.loadURDF(
+            spec.urdf,
+            [0.0, 0.0, spec.stance_height + 0.01],
+            flags=pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS,
+        )
+        by_name = {}
+        for j in range(client.getNumJoints(self._robot)):
+            info = client.getJointInfo(self._robot, j)
+            by_name[info[1].decode()] = j
+            by_name[info[12].decode()] = j  # child link name -> its joint index = link index
+        try:
+            self._joints = [by_name[n] for n in spec.joint_names]
+            self._feet = [by_name[n] for n in spec.foot_links]
+        except KeyError as missing:
+            raise ValueError(f"robot {spec.name}: {missing.args[0]!r} is not in {spec.urdf}") from None
+        limits = np.array([client.getJointInfo(self._robot, j)[8:10] for j in self._joints])
+        unlimited = limits[:, 0] > limits[:, 1]  # PyBullet's way of saying "continuous joint"
+        limits[unlimited] = (-np.inf, np.inf)
+        self._joint_low = limits[:, 0].reshape(NUM_LEGS, 3)
+        self._joint_high = limits[:, 1].reshape(NUM_LEGS, 3)
+        self._foot_index = {link: leg for leg, link in enumerate(self._feet)}
+        for joint, angle in zip(self._joints, standing.ravel(), strict=True):
+            client.resetJointState(self._robot, joint, angle)
+        for link in self._feet:
+            # Bullet multiplies friction and restitution of the two bodies in a contact: feet at 1
+            # make the ground's value the contact's value (see lancar_bench/terrain.py).
+            client.changeDynamics(self._robot, link, lateralFriction=1.0, restitution=1.0)
+        self._forces = [spec.max_torque] * len(self._joints)
+        self._kp = [spec.position_gain] * len(self._joints)
+        self._kd = [spec.velocity_gain] * len(self._joints)
+        self._initial_state = client.saveState()
+        self._client = client
+
+    def _leg_angles(self, feet: np.ndarray) -> np.ndarray:
+        """Joint angles (4, 3) putting each foot at ``feet`` (relative to its abduction joint)."""
+        spec = self.spec_robot
+        return inverse_kinematics(feet, self._lateral_offsets, spec.thigh_length, spec.calf_length)
+
+    def _stand_angles(self) -> np.ndarray:
+        return self._leg_angles(self._nominal_feet)
+
+    def _command(self, angles: np.ndarray) -> None:
+        angles = np.minimum(np.maximum(angles, self._joint_low), self._joint_high)
+        self.joint_targets = angles.ravel().tolist()
+        self._client.setJointMotorControlArray(
+            self._robot,
+            self._joints,
+            pybullet.POSITION_CONTROL,
+            targetPositions=self.joint_targets,
+            forces=self._forces,
+            positionGains=self._kp,
+            velocityGains=self._kd,
+        )
+
+    # ------------------------------------------------------------------ gymnasium API
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode on ``options["terrain"]`` (or the default terrain)."""
+        super().reset(seed=seed)
+        options = options or {}
+        terrain = options.get("terrain")
+        if isinstance(terrain, Terrain):
+            self.terrain = terrain
+        elif terrain is not None:
+            self.terrain = Terrain.from_mapping(terrain)
+        else:
+            self.terrain = self.default_terrain
+        if self._client is None:
+            self._build_world()
+        client = self._client
+        client.restoreState(self._initial_state)
+        client.changeDynamics(self._ground, -1, **contact_dynamics(self.terrain).as_kwargs())
+        standing = self._stand_angles()
+        if self.reset_noise_scale > 0:
+            noise = self.np_random.uniform(-self.reset_noise_scale, self.reset_noise_scale, standing.shape)
+            standing = standing + noise
+            for joint, angle in zip(self._joints, standing.ravel(), strict=True):
+                client.resetJointState(self._robot, joint, angle)
+        # Let the robot settle onto this ground before the gait starts.
+        self._command(standing)
+        for _ in range(int(0.2 / CONTROL_DT) * self.physics_substeps):
+            client.stepSimulation()
+        self._steps = 0
+        self._gait_state = self.gait.state(0.0)
+        self._terrain_values = self.terrain.as_dict()
+        pos, _ = client.getBasePositionAndOrientation(self._robot)
+        self._origin = np.array(pos)
+        self._last_pos = self._origin.copy()
+        lin, _ = client.getBaseVelocity(self._robot)
+        self._last_velocity = np.array(lin)
+        obs, _ = self._observe()
+        return obs, self._info(pos, fell=False, terms=dict.fromkeys(REWARD_TERMS, 0.0))
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Advance 0.01 s: modulate the gait with ``action``, run the physics, score the step."""
+        if self._client is None:
+            raise RuntimeError("call reset() before step()")
+        spec, scale = self.spec_robot, self.spec_robot.action
+        a = np.minimum(np.maximum(np.asarray(action, dtype=float).reshape(ACTION_DIM), -1.0), 1.0)
+        clearance = max(0.0, spec.gait.clearance_height + a[0] * scale.clearance_scale)
+        penetration = max(0.0, spec.gait.penetration_depth + a[1] * scale.penetration_scale)
+        feet = self._nominal_feet + self.gait.foot_offsets_at(self._gait_state, clearance, penetration)
+        feet += a[2:].reshape(NUM_LEGS, 3) * scale.residual_scale
+        self._command(self._leg_angles(feet))
+        client = self._client
+        for _ in range(self.physics_substeps):
+            client.stepSimulation()
+        self._steps += 1
+        self._gait_state = self.gait.state(self._steps * CONTROL_DT)  # no accumulated rounding
+
+        obs, (pos, rotation, body_rates) = self._observe()
+        roll, pitch = float(obs[0]), float(obs[1])
+        terms = {
+            "distance": pos[0] - self._origin[0],
+            "progress": (pos[0] - self._last_pos[0]) / CONTROL_DT,
+            "roll_pitch": -(abs(roll) + abs(pitch)),
+            "body_rates": -(abs(body_rates[0]) + abs(body_rates[1])),
+            "drift": -abs(pos[1] - self._last_pos[1]) / CONTROL_DT,
+        }
+        weighted = {term: self.reward_weights[term] * value for term, value in terms.items()}
+        reward = float(sum(weighted.values()))
+        self._last_pos = np.array(pos)
+        # rotation[8] is the world-z component of the body's up axis: cos(tilt).
+        fell = bool(rotation[8] < math.cos(spec.max_tilt) or pos[2] < spec.min_height)
+        if not np.all(np.isfinite(obs)):
+            raise FloatingPointError(f"simulation diverged on terrain {self.terrain}")
+        return obs, reward, fell, False, self._info(pos, fell, weighted)
+
+    def _observe(self) -> tuple[np.ndarray, tuple[Any, tuple[float, ...], np.ndarray]]:
+        client = self._client
+        pos, orn = client.getBasePositionAndOrientation(self._robot)
+        lin, ang = client.getBaseVelocity(self._robot)
+        rotation = client.getMatrixFromQuaternion(orn)
+        world_to_body = np.array(rotation).reshape(3, 3).T
+        roll, pitch, _ = client.getEulerFromQuaternion(orn)
+        velocity = np.array(lin)
+        specific_force = (velocity - self._last_velocity) / CONTROL_DT + (0.0, 0.0, GRAVITY)
+        self._last_velocity = velocity
+        body_rates = world_to_body @ np.array(ang)
+        contacts = np.zeros(NUM_LEGS)
+        for point in client.getContactPoints(bodyA=self._robot, bodyB=self._ground):
+            leg = self._foot_index.get(point[3])
+            if leg is not None:
+                contacts[leg] = 1.0
+        obs = np.empty(OBS_DIM, dtype=np.float32)
+        obs[0:2] = roll, pitch
+        obs[OBS_SLICES["angular_velocity"]] = body_rates
+        obs[OBS_SLICES["linear_acceleration"]] = world_to_body @ specific_force
+        obs[OBS_SLICES["leg_phases"]] = np.minimum(self._gait_state.phases, _BELOW_ONE)
+        obs[OBS_SLICES["foot_contacts"]] = contacts
+        if self.obs_noise_std > 0:
+            obs[_IMU] += self.np_random.normal(0.0, self.obs_noise_std, 8).astype(np.float32)
+        obs[_IMU] = np.minimum(np.maximum(obs[_IMU], self._imu_low), self._imu_high)
+        return obs, (pos, rotation, body_rates)
+
+    def _info(self, pos: Any, fell: bool, terms: Mapping[str, float]) -> dict[str, Any]:
+        info: dict[str, Any] = {
+            "distance": float(pos[0] - self._origin[0]),
+            "drift": float(abs(pos[1] - self._origin[1])),
+            "fell": fell,
+            "terrain": dict(self._terrain_values),
+        }
+        info.update({f"reward_{term}": float(value) for term, value in terms.items()})
+        return info
+
+    def render(self) -> np.ndarray | None:
+        """An RGB frame following the robot from the side, rendered on the CPU."""
+        if self.render_mode != "rgb_array" or self._client is None:
+            return None
+        client = self._client
+        pos, _ = client.getBasePositionAndOrientation(self._robot)
+        width, height = self.render_size
+        view = client.computeViewMatrixFromYawPitchRoll(
+            cameraTargetPosition=[pos[0], pos[1], 0.2], distance=1.1, yaw=30, pitch=-25, roll=0, upAxisIndex=2
+        )
+        projection = client.computeProjectionMatrixFOV(fov=60, aspect=width / height, nearVal=0.05, farVal=20)
+        _, _, rgba, _, _ = client.getCameraImage(
+            width, height, view, projection, renderer=pybullet.ER_TINY_RENDERER
+        )
+        return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]
+
+    def close(self) -> None:
+        """Disconnect from PyBullet."""
+        if self._client is not None:
+            self._client.disconnect()
+            self._client = None

@@ -1,0 +1,116 @@
+"""Roll the quadruped out on a terrain and record what it does, as numbers and as a GIF."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from lancar_bench.errors import LancarError
+from lancar_bench.terrain import PROPERTY_NAMES, Terrain
+
+Policy = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class RolloutSummary:
+    """What one rollout did."""
+
+    steps: int
+    episode_return: float
+    distance: float
+    drift: float
+    fell: bool
+    frames: int
+    terrain: dict[str, float]
+
+
+def parse_terrain_assignments(assignments: Sequence[str]) -> Terrain:
+    """Turn ``["lateral_friction=0.05", "damping=0.5"]`` into a validated :class:`Terrain`."""
+    values: dict[str, float] = {}
+    for item in assignments:
+        key, sep, raw = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise LancarError(
+                f"terrain setting {item!r} is not of the form key=value; "
+                f"valid keys are {', '.join(PROPERTY_NAMES)}"
+            )
+        try:
+            values[key] = float(raw)
+        except ValueError:
+            raise LancarError(f"terrain setting {item!r}: {raw!r} is not a number") from None
+    return Terrain.from_mapping(values)
+
+
+def rollout(
+    terrain: Terrain | Mapping[str, float] | None = None,
+    steps: int = 500,
+    seed: int = 0,
+    policy: Policy | None = None,
+    frame_every: int = 0,
+    robot: str = "a1",
+    render_size: tuple[int, int] = (320, 240),
+) -> tuple[RolloutSummary, list[np.ndarray]]:
+    """Run one episode of at most ``steps`` steps; the zero action when ``policy`` is None.
+
+    Returns the summary and, when ``frame_every`` > 0, an RGB frame every that many steps.
+    """
+    from lancar_bench.envs.quadruped import QuadrupedEnv  # PyBullet only when rolling out
+
+    if steps < 1:
+        raise LancarError(f"steps must be at least 1, got {steps}")
+    env = QuadrupedEnv(robot=robot, render_mode="rgb_array" if frame_every else None, render_size=render_size)
+    frames: list[np.ndarray] = []
+    try:
+        terrain = terrain if isinstance(terrain, Terrain) else Terrain.from_mapping(terrain)
+        obs, info = env.reset(seed=seed, options={"terrain": terrain})
+        if frame_every:
+            frames.append(env.render())
+        total, done = 0.0, 0
+        zero = np.zeros(env.action_space.shape, dtype=np.float32)
+        for done in range(1, steps + 1):
+            action = zero if policy is None else policy(obs)
+            obs, reward, terminated, _, info = env.step(action)
+            total += reward
+            if frame_every and done % frame_every == 0:
+                frames.append(env.render())
+            if terminated:
+                break
+    finally:
+        env.close()
+    summary = RolloutSummary(
+        steps=done,
+        episode_return=total,
+        distance=info["distance"],
+        drift=info["drift"],
+        fell=info["fell"],
+        frames=len(frames),
+        terrain=terrain.as_dict(),
+    )
+    return summary, frames
+
+
+def write_gif(frames: Sequence[np.ndarray], path: Path, fps: float) -> None:
+    """Write ``frames`` as a looping GIF, atomically: a partial file never appears at ``path``."""
+    from PIL import Image
+
+    if not frames:
+        raise LancarError("no frames to write")
+    path = Path(path)
+    if path.suffix.lower() != ".gif":
+        raise LancarError(f"output {str(path)!r} must end in .gif")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    images = [Image.fromarray(frame) for frame in frames]
+    handle, temporary = tempfile.mkstemp(suffix=".gif", dir=path.parent)
+    os.close(handle)
+    try:
+        images[0].save(temporary, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
