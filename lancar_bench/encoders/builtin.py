@@ -1,0 +1,109 @@
+"""The four built-in encoders: ``none``, ``indexing``, ``embedding`` and ``oracle``."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from lancar_bench.context import EMBEDDING_DIM, encode_levels
+from lancar_bench.encoders.base import ContextEncoder, Phase
+from lancar_bench.language.translation import Translation, Translator
+from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
+
+
+class NoContextEncoder(ContextEncoder):
+    """No-Context: the policy sees only its sensors (a zero-length context)."""
+
+    name = "none"
+
+    @property
+    def dim(self) -> int:
+        """Zero."""
+        return 0
+
+    def encode(self, terrain: ScenarioTerrain, phase: Phase) -> np.ndarray:
+        """An empty vector."""
+        return np.zeros(0, dtype=np.float32)
+
+
+class IndexingEncoder(ContextEncoder):
+    """LANCAR-Indexing: one-hot of the training terrain; all zeros at evaluation, as in the paper."""
+
+    name = "indexing"
+
+    @property
+    def dim(self) -> int:
+        """The number of training terrains."""
+        return len(self.pack.training)
+
+    def encode(self, terrain: ScenarioTerrain, phase: Phase) -> np.ndarray:
+        """One-hot of ``terrain.index`` in training; zeros in evaluation or for a non-training terrain."""
+        vector = np.zeros(self.dim, dtype=np.float32)
+        if phase == "train" and terrain.index is not None:
+            vector[terrain.index] = 1.0
+        return vector
+
+
+class EmbeddingEncoder(ContextEncoder):
+    """LANCAR-Embedding: the translator's levels for the terrain's sentence, as 25 one-hot floats.
+
+    Args:
+        pack: the scenario pack.
+        translator: a translator instance or registered name (default ``lexicon``).
+        translator_options: options for a translator given by name (e.g. the llm's model).
+    """
+
+    name = "embedding"
+
+    def __init__(
+        self,
+        pack: ScenarioPack,
+        translator: Translator | str = "lexicon",
+        translator_options: dict[str, Any] | None = None,
+    ) -> None:
+        super().__init__(pack)
+        if isinstance(translator, str):
+            from lancar_bench.registry import load_translator
+
+            translator = load_translator(translator, **(translator_options or {}))
+        self.translator = translator
+        self._cache: dict[str, Translation] = {}
+
+    @property
+    def dim(self) -> int:
+        """25: five properties times five levels."""
+        return EMBEDDING_DIM
+
+    def translation(self, terrain: ScenarioTerrain) -> Translation:
+        """The (memoised) translation of the terrain's sentence."""
+        if terrain.description not in self._cache:
+            self._cache[terrain.description] = self.translator.translate(terrain.description)
+        return self._cache[terrain.description]
+
+    def encode(self, terrain: ScenarioTerrain, phase: Phase) -> np.ndarray:
+        """The one-hot of the translated levels (zero blocks where the sentence is silent)."""
+        return self.translation(terrain).embedding
+
+    def describe(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
+        """The translated levels."""
+        return dict(self.translation(terrain).levels)
+
+
+class OracleEncoder(ContextEncoder):
+    """Oracle: the one-hot of the terrain's true levels (upper bound for ablations)."""
+
+    name = "oracle"
+
+    @property
+    def dim(self) -> int:
+        """25."""
+        return EMBEDDING_DIM
+
+    def encode(self, terrain: ScenarioTerrain, phase: Phase) -> np.ndarray:
+        """One-hot of the true levels of the physical parameters."""
+        return encode_levels(terrain.true_levels)
+
+    def describe(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
+        """The true levels."""
+        return dict(terrain.true_levels)

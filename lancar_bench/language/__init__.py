@@ -1,0 +1,1 @@
+"""Language layer: describers (parameters -> sentence) and translators (sentence -> levels)."""

@@ -1,0 +1,61 @@
+"""What a translator returns, and the interface every translator plugin satisfies."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lancar_bench.context import Levels, encode_levels, normalise_levels
+from lancar_bench.terrain import PROPERTY_NAMES
+
+NO_GROUND_NOTICE = "the sentence says nothing about the ground; every property is unknown"
+
+
+@dataclass(frozen=True)
+class Translation:
+    """Levels read from a sentence, why each was chosen, and any notice for the user.
+
+    ``levels`` has all five properties; None means the sentence does not say.
+    """
+
+    levels: Levels
+    rationale: dict[str, str] = field(default_factory=dict)
+    notice: str | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "levels", normalise_levels(self.levels))
+
+    @property
+    def embedding(self) -> np.ndarray:
+        """The 25-float concatenated one-hot of the levels."""
+        return encode_levels(self.levels)
+
+    @property
+    def known(self) -> tuple[str, ...]:
+        """Properties with a level."""
+        return tuple(name for name in PROPERTY_NAMES if self.levels[name] is not None)
+
+
+class Translator(ABC):
+    """Turns a sentence about the ground into property levels.
+
+    Plugins subclass this (or provide the same ``name`` and ``translate``) and register under the
+    ``lancar_bench.translators`` entry-point group.
+
+    Example:
+        >>> from lancar_bench.language.lexicon import LexiconTranslator
+        >>> LexiconTranslator().translate("very low friction and very high damping").levels["damping"]
+        'very high'
+    """
+
+    name: str = "translator"
+
+    @abstractmethod
+    def translate(self, text: str) -> Translation:
+        """Levels for one sentence; never invents a level the sentence gives no ground for."""
+
+    def translate_many(self, texts: list[str]) -> list[Translation]:
+        """Translate several sentences (plugins may batch)."""
+        return [self.translate(text) for text in texts]

@@ -1,0 +1,257 @@
+"""Scenario packs: training terrains and evaluation cases, as validated data.
+
+A pack is a TOML file (the paper's is ``scenarios/lancar-paper.toml``)::
+
+    name = "lancar-paper"
+    description = "..."
+
+    [training]
+    seed = 7                      # the seed the terrains were sampled with
+    [[training.terrains]]
+    id = "train-0"
+    description = "This environment has ..."
+    terrain = { restitution = 0.1, lateral_friction = 0.4, ... }   # all five properties
+
+    [[cases]]
+    id = "A"
+    level = "low"                 # "low" (property words) or "high" (a scene)
+    name = "..."
+    text = "This environment has no restitution when collision, ..."
+    terrain = { ... }             # all five properties: the physical ground truth
+    informs = ["restitution", "lateral_friction", "damping"]   # what the text speaks of
+    [cases.why]                   # one sentence per property justifying its value
+    restitution = "..."
+
+A malformed pack fails to load with a :class:`ScenarioError` naming the file, the case and the
+field.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from lancar_bench.context import Levels, terrain_levels
+from lancar_bench.errors import LancarError
+from lancar_bench.terrain import PROPERTY_NAMES, Terrain
+
+CONTEXT_LEVELS = ("low", "high")
+
+
+class ScenarioError(LancarError, ValueError):
+    """A scenario pack is malformed, or a name in it is unknown."""
+
+
+@dataclass(frozen=True)
+class ScenarioTerrain:
+    """One ground the robot walks on: its physics and the sentence a person says about it.
+
+    ``index`` is its position among the pack's training terrains, or None for an evaluation case.
+    """
+
+    id: str
+    terrain: Terrain
+    description: str
+    index: int | None = None
+    level: str = "low"
+    name: str = ""
+    informs: tuple[str, ...] = PROPERTY_NAMES
+    why: Mapping[str, str] = field(default_factory=dict)
+
+    @property
+    def true_levels(self) -> Levels:
+        """The level of every property of the physical ground truth."""
+        return terrain_levels(self.terrain)
+
+    @property
+    def expected_levels(self) -> Levels:
+        """What a perfect translator should answer: true levels of what the text informs, else None."""
+        truth = self.true_levels
+        return {name: truth[name] if name in self.informs else None for name in PROPERTY_NAMES}
+
+
+@dataclass(frozen=True)
+class ScenarioPack:
+    """A named set of training terrains and evaluation cases."""
+
+    name: str
+    description: str
+    training: tuple[ScenarioTerrain, ...]
+    cases: tuple[ScenarioTerrain, ...]
+    training_seed: int | None = None
+    source: str = "<data>"
+
+    def case(self, case_id: str) -> ScenarioTerrain:
+        """The evaluation case ``case_id``; an unknown id names the valid ones."""
+        for case in self.cases:
+            if case.id == case_id:
+                return case
+        raise ScenarioError(
+            f"unknown case {case_id!r} in scenario {self.name!r}; valid cases are "
+            f"{', '.join(c.id for c in self.cases)}"
+        )
+
+    def select_cases(self, case_ids: Sequence[str] | None) -> tuple[ScenarioTerrain, ...]:
+        """The cases named (in the order given), or all of them for None."""
+        return self.cases if not case_ids else tuple(self.case(c) for c in case_ids)
+
+
+def load_pack_file(path: str | Path) -> ScenarioPack:
+    """Read and validate a pack from a TOML file."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise ScenarioError(f"{path}: no such scenario pack file") from None
+    except tomllib.TOMLDecodeError as error:
+        raise ScenarioError(f"{path}: not valid TOML: {error}") from None
+    return parse_pack(data, source=str(path))
+
+
+def parse_pack(data: Mapping[str, Any], source: str = "<data>") -> ScenarioPack:
+    """Validate a pack's table; every error names the source, the entry and the field."""
+    name = _required(data, "name", source, "pack")
+    training_table = data.get("training", {})
+    training = tuple(
+        _terrain_entry(entry, source, f"training terrain #{i}", index=i, default_level="low")
+        for i, entry in enumerate(_list(training_table.get("terrains", []), source, "training.terrains"))
+    )
+    cases = tuple(
+        _terrain_entry(entry, source, f"case #{i}", index=None, default_level=None)
+        for i, entry in enumerate(_list(data.get("cases", []), source, "cases"))
+    )
+    if not cases:
+        raise ScenarioError(f"{source}: pack {name!r} has no [[cases]]")
+    for kind, entries in (("training terrain", training), ("case", cases)):
+        seen: set[str] = set()
+        for entry in entries:
+            if entry.id in seen:
+                raise ScenarioError(f"{source}: duplicate {kind} id {entry.id!r}")
+            seen.add(entry.id)
+    seed = training_table.get("seed")
+    return ScenarioPack(
+        name=str(name),
+        description=str(data.get("description", "")),
+        training=training,
+        cases=cases,
+        training_seed=int(seed) if seed is not None else None,
+        source=source,
+    )
+
+
+def _required(table: Mapping[str, Any], key: str, source: str, where: str) -> Any:
+    if key not in table:
+        raise ScenarioError(f"{source}: {where}: missing field {key!r}")
+    return table[key]
+
+
+def _list(value: Any, source: str, where: str) -> list[Any]:
+    if not isinstance(value, list):
+        raise ScenarioError(f"{source}: {where} must be an array of tables")
+    return value
+
+
+def _terrain_entry(
+    entry: Mapping[str, Any], source: str, position: str, index: int | None, default_level: str | None
+) -> ScenarioTerrain:
+    where = f"{position}"
+    entry_id = str(_required(entry, "id", source, where))
+    where = f"{'case' if index is None else 'training terrain'} {entry_id!r}"
+    text_key = "text" if index is None else "description"
+    text = str(_required(entry, text_key, source, where)).strip()
+    if not text:
+        raise ScenarioError(f"{source}: {where}: field {text_key!r} is empty")
+    values = _required(entry, "terrain", source, where)
+    if not isinstance(values, Mapping):
+        raise ScenarioError(f"{source}: {where}: field 'terrain' must be a table of the five properties")
+    missing = [p for p in PROPERTY_NAMES if p not in values]
+    if missing:
+        raise ScenarioError(f"{source}: {where}: field 'terrain' is missing {', '.join(missing)}")
+    try:
+        terrain = Terrain.from_mapping(values)
+    except LancarError as error:
+        raise ScenarioError(f"{source}: {where}: field 'terrain': {error}") from None
+    level = entry.get("level", default_level)
+    if level not in CONTEXT_LEVELS:
+        raise ScenarioError(
+            f"{source}: {where}: field 'level' is {level!r}; valid levels are {', '.join(CONTEXT_LEVELS)}"
+        )
+    informs = tuple(entry.get("informs", PROPERTY_NAMES))
+    unknown = [p for p in informs if p not in PROPERTY_NAMES]
+    if unknown:
+        raise ScenarioError(
+            f"{source}: {where}: field 'informs' names unknown {', '.join(map(repr, unknown))}; "
+            f"valid properties are {', '.join(PROPERTY_NAMES)}"
+        )
+    return ScenarioTerrain(
+        id=entry_id,
+        terrain=terrain,
+        description=text,
+        index=index,
+        level=level,
+        name=str(entry.get("name", "")),
+        informs=informs,
+        why=dict(entry.get("why", {})),
+    )
+
+
+def packaged_pack(package: str, filename: str) -> ScenarioPack:
+    """Load a pack shipped as package data (what a scenario entry point usually calls)."""
+    from importlib import resources
+
+    entry = resources.files(package) / filename
+    if not entry.is_file():
+        raise ScenarioError(f"{package}/{filename}: no such scenario pack file")
+    try:
+        data = tomllib.loads(entry.read_text())
+    except tomllib.TOMLDecodeError as error:
+        raise ScenarioError(f"{package}/{filename}: not valid TOML: {error}") from None
+    return parse_pack(data, source=f"{package}/{filename}")
+
+
+def sample_training_terrains(seed: int, count: int) -> list[ScenarioTerrain]:
+    """``count`` terrains drawn uniformly in the paper's ranges, each with its template description.
+
+    This is how the paper builds its training set (random parameters, then a generated low-level
+    description); the pack stores the result, and a test checks it still matches this function.
+    """
+    import numpy as np
+
+    from lancar_bench.language.describe import TemplateDescriber
+    from lancar_bench.terrain import PROPERTY_SPACE
+
+    rng = np.random.default_rng(seed)
+    describer = TemplateDescriber()
+    terrains = []
+    for index in range(count):
+        values = {name: float(rng.uniform(spec.lower, spec.upper)) for name, spec in PROPERTY_SPACE.items()}
+        # Round to what a person would write in a data file; levels are unaffected.
+        values = {name: float(f"{value:.4g}") for name, value in values.items()}
+        terrain = Terrain.from_mapping(values)
+        terrains.append(
+            ScenarioTerrain(
+                id=f"train-{index}",
+                terrain=terrain,
+                description=describer.describe(terrain, seed=seed * 1000 + index),
+                index=index,
+            )
+        )
+    return terrains
+
+
+def training_toml(terrains: Sequence[ScenarioTerrain], seed: int) -> str:
+    """The ``[training]`` section of a pack for sampled terrains."""
+    lines = ["[training]", f"seed = {seed}", ""]
+    for entry in terrains:
+        values = ", ".join(f"{name} = {value:g}" for name, value in entry.terrain.as_dict().items())
+        lines += [
+            "[[training.terrains]]",
+            f'id = "{entry.id}"',
+            f'description = "{entry.description}"',
+            f"terrain = {{ {values} }}",
+            "",
+        ]
+    return "\n".join(lines)

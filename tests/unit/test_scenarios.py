@@ -1,0 +1,95 @@
+import copy
+import tomllib
+from importlib import resources
+
+import pytest
+
+from lancar_bench.registry import load_scenario
+from lancar_bench.scenarios import ScenarioError, parse_pack, sample_training_terrains
+from lancar_bench.terrain import PROPERTY_NAMES
+
+PAPER_SENTENCES = {
+    "A": "This environment has no restitution when collision, very high friction, and no damping.",
+    "B": "This environment has no restitution when collision, very low friction, and no damping.",
+    "C": "This environment has high restitution when collision, very high friction, and very high damping.",
+    "D": "This environment has medium restitution when collision, low friction, and very high damping.",
+    "E": "This environment has high restitution when collision, very high friction, and low stiffness.",
+    "F": "The spot is walking on a grassland under a drizzle.",
+    "G": "The spot is walking on a mountain road covered by ice. It's snowy now.",
+    "H": "The spot is walking on the beach near the sea under the sun.",
+    "I": "The spot is walking on a concrete road under heavy rain.",
+    "J": "The spot is walking on running tracks on a sunny day.",
+}
+
+
+def paper_table():
+    return tomllib.loads((resources.files("lancar_bench.packs") / "lancar-paper.toml").read_text())
+
+
+def test_paper_pack_has_the_papers_exact_sentences_and_context_levels():
+    pack = load_scenario("lancar-paper")
+    assert {case.id: case.description for case in pack.cases} == PAPER_SENTENCES
+    assert [c.level for c in pack.cases] == ["low"] * 5 + ["high"] * 5
+    for case in pack.cases:
+        assert set(case.why) == set(PROPERTY_NAMES), case.id  # every ground-truth value is justified
+
+
+def test_paper_pack_training_terrains_are_the_seeded_sample_with_generated_descriptions():
+    pack = load_scenario("lancar-paper")
+    assert len(pack.training) == 8 and pack.training_seed is not None
+    regenerated = sample_training_terrains(pack.training_seed, 8)
+    for stored, fresh in zip(pack.training, regenerated, strict=True):
+        assert stored.terrain == fresh.terrain
+        assert stored.description == fresh.description
+        assert stored.index == fresh.index
+
+
+def test_low_level_cases_inform_only_what_they_say():
+    pack = load_scenario("lancar-paper")
+    assert pack.case("A").informs == ("restitution", "lateral_friction", "damping")
+    assert pack.case("E").expected_levels["stiffness"] == "low"
+    assert pack.case("E").expected_levels["damping"] is None
+    assert all(c.informs == PROPERTY_NAMES for c in pack.cases if c.level == "high")
+
+
+def test_unknown_case_names_the_valid_ones():
+    with pytest.raises(ScenarioError, match="unknown case 'K'.*A, B, C"):
+        load_scenario("lancar-paper").case("K")
+
+
+def test_missing_field_names_the_file_case_and_field():
+    table = paper_table()
+    del table["cases"][3]["text"]
+    with pytest.raises(ScenarioError, match=r"pack.toml: case 'D': missing field 'text'"):
+        parse_pack(table, source="pack.toml")
+
+
+def test_out_of_range_value_names_the_file_case_and_field():
+    table = paper_table()
+    table["cases"][6]["terrain"]["damping"] = 0.9
+    with pytest.raises(
+        ScenarioError, match=r"pack.toml: case 'G': field 'terrain': .*damping=0.9.*\[0, 0.5\]"
+    ):
+        parse_pack(table, source="pack.toml")
+
+
+def test_duplicate_case_id_is_rejected():
+    table = paper_table()
+    table["cases"].append(copy.deepcopy(table["cases"][0]))
+    with pytest.raises(ScenarioError, match="duplicate case id 'A'"):
+        parse_pack(table, source="pack.toml")
+
+
+def test_missing_property_and_bad_level_and_informs_are_named():
+    table = paper_table()
+    del table["cases"][0]["terrain"]["stiffness"]
+    with pytest.raises(ScenarioError, match="case 'A': field 'terrain' is missing stiffness"):
+        parse_pack(table, source="p")
+    table = paper_table()
+    table["cases"][1]["level"] = "medium"
+    with pytest.raises(ScenarioError, match="case 'B': field 'level' is 'medium'"):
+        parse_pack(table, source="p")
+    table = paper_table()
+    table["cases"][1]["informs"] = ["friction"]
+    with pytest.raises(ScenarioError, match="case 'B': field 'informs' names unknown 'friction'"):
+        parse_pack(table, source="p")
