@@ -280,5 +280,232 @@ def scenarios_show(name: Annotated[str, typer.Argument(help="Pack name, e.g. lan
     console.print(f"{len(pack.training)} training terrains, sampled with seed {pack.training_seed}")
 
 
+def parse_hyperparameters(items: list[str] | None) -> dict[str, Any]:
+    """``["n_top=4", "net_arch=[32, 32]"]`` -> values parsed as TOML literals."""
+    import tomllib
+
+    parsed: dict[str, Any] = {}
+    for key, raw in parse_assignments(items, "hyper-parameter").items():
+        try:
+            parsed[key] = tomllib.loads(f"value = {raw}")["value"]
+        except tomllib.TOMLDecodeError:
+            parsed[key] = raw  # a bare word is a string
+    return parsed
+
+
+@app.command()
+@reports_errors
+def train(
+    backbone: Annotated[str, typer.Option("--backbone", help="Backbone plugin: ars, sac, td3, ppo, ...")],
+    method: Annotated[
+        str, typer.Option("--method", help="Encoder plugin: none, indexing, embedding, oracle.")
+    ],
+    out: Annotated[Path, typer.Option("--out", help="Folder for the trained agent (must not exist).")],
+    preset: Annotated[str, typer.Option("--preset", help="Budget: smoke, quick or paper.")] = "quick",
+    seed: Annotated[int, typer.Option("--seed", help="Training seed.")] = 0,
+    scenario: Annotated[str, typer.Option("--scenario", help="Scenario pack.")] = "lancar-paper",
+    train_steps: Annotated[
+        int | None, typer.Option("--train-steps", min=1, help="Override the preset.")
+    ] = None,
+    episode_steps: Annotated[
+        int | None, typer.Option("--episode-steps", min=1, help="Override the preset's episode limit.")
+    ] = None,
+    n_envs: Annotated[
+        int | None, typer.Option("--n-envs", min=1, help="Parallel envs or ARS workers.")
+    ] = None,
+    hp: Annotated[
+        list[str] | None, typer.Option("--hp", help="Hyper-parameter override, key=value; repeatable.")
+    ] = None,
+) -> None:
+    """Train one agent by domain randomisation over the scenario's training terrains."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from lancar_bench.training import resolve_config
+    from lancar_bench.training import train as run_training
+
+    if out.exists():
+        raise LancarError(f"output folder {str(out)!r} already exists; choose a new --out")
+    config = resolve_config(
+        backbone,
+        method,
+        preset=preset,
+        seed=seed,
+        scenario=scenario,
+        train_steps=train_steps,
+        episode_steps=episode_steps,
+        n_envs=n_envs,
+        hyperparameters=parse_hyperparameters(hp),
+    )
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("reward {task.fields[reward]}"),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=console, transient=False) as progress:
+        task = progress.add_task(f"{backbone}/{method}", total=config.train_steps, reward="-")
+
+        def on_progress(row: Any) -> None:
+            reward = "-" if row.mean_episode_reward is None else f"{row.mean_episode_reward:.1f}"
+            progress.update(task, completed=min(row.steps, config.train_steps), reward=reward)
+
+        run_training(config, out, on_progress=on_progress)
+        progress.update(task, completed=config.train_steps)
+    console.print(f"trained {backbone}/{method} ({config.train_steps} steps, preset {preset}) -> {out}")
+
+
+def print_paper_table(frame: Any, title: str) -> None:
+    """The Table III pivot as a Rich table in the terminal."""
+    from lancar_bench.report import METHOD_LABELS, paper_table
+
+    pivot = paper_table(frame)
+    table = Table(title=title)
+    table.add_column("method")
+    table.add_column("backbone")
+    for case in pivot.columns:
+        table.add_column(str(case), justify="right")
+    for (method, backbone), row in pivot.iterrows():
+        best = [pivot[c].max() == row[c] for c in pivot.columns]
+        cells = [
+            f"[bold]{v / 1e3:.3f}[/bold]" if b else f"{v / 1e3:.3f}" for v, b in zip(row, best, strict=True)
+        ]
+        table.add_row(METHOD_LABELS.get(method, method), backbone.upper(), *cells)
+    console.print(table)
+    console.print("mean episodic reward ×10³, best per column in bold")
+
+
+@app.command()
+@reports_errors
+def run(
+    scenario: Annotated[str, typer.Option("--scenario", help="Scenario pack.")] = "lancar-paper",
+    cases: Annotated[
+        str | None, typer.Option("--cases", help="Comma-separated case ids (default: all).")
+    ] = None,
+    methods: Annotated[
+        str | None,
+        typer.Option("--methods", help="Comma-separated encoders (default: none,indexing,embedding)."),
+    ] = None,
+    backbones: Annotated[
+        str | None, typer.Option("--backbones", help="Comma-separated backbones (default: ars,sac,td3,ppo).")
+    ] = None,
+    seeds: Annotated[int, typer.Option("--seeds", help="Training seeds per (method, backbone).")] = 1,
+    episodes: Annotated[int, typer.Option("--episodes", help="Evaluation episodes per cell.")] = 16,
+    preset: Annotated[str, typer.Option("--preset", help="Budget: smoke, quick or paper.")] = "quick",
+    workers: Annotated[
+        int | None, typer.Option("--workers", min=1, help="Worker processes (default: cores).")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Run folder (default results/<timestamp>).")
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Continue the run in --out, skipping finished cells.")
+    ] = False,
+    translator: Annotated[
+        str, typer.Option("--translator", help="Translator of the embedding method.")
+    ] = "lexicon",
+    train_steps: Annotated[
+        int | None, typer.Option("--train-steps", min=1, help="Override the preset.")
+    ] = None,
+    episode_steps: Annotated[
+        int | None, typer.Option("--episode-steps", min=1, help="Override the preset.")
+    ] = None,
+) -> None:
+    """Run the case × method × backbone (× seed) matrix and write results, tables and figures."""
+    import os
+    import time as clock
+
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from lancar_bench.matrix import eval_cells, resolve_run_config, train_cells
+    from lancar_bench.render import render_run
+    from lancar_bench.runner import run_matrix
+
+    config = resolve_run_config(
+        scenario,
+        cases,
+        methods,
+        backbones,
+        seeds=seeds,
+        episodes=episodes,
+        preset=preset,
+        translator=translator,
+        train_steps=train_steps,
+        episode_steps=episode_steps,
+    )
+    if resume and out is None:
+        raise LancarError("--resume needs the --out of the run to continue")
+    stamp = clock.strftime("%Y%m%d-%H%M%S")
+    out = out or Path("results") / stamp
+    workers = workers or os.cpu_count() or 1
+    n_agents, n_cells = len(train_cells(config)), len(eval_cells(config))
+    console.print(
+        f"{scenario}: {len(config.cases)} cases × {len(config.methods)} methods × {len(config.backbones)} "
+        f"backbones × {len(config.seeds)} seeds = {n_agents} agents, {n_cells} evaluation cells of "
+        f"{episodes} episodes; preset {preset}, {workers} workers -> {out}"
+    )
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("{task.fields[cell]}"),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=console) as progress:
+        task = progress.add_task("cells", total=None, cell="")
+
+        def on_progress(event: str, done: int, total: int, cell: str) -> None:
+            progress.update(task, completed=done, total=total, cell=f"{event} {cell}".strip())
+
+        outcome = run_matrix(
+            config, out, workers, resume=resume, run_id=f"{scenario}__{stamp}", on_progress=on_progress
+        )
+    if outcome.evaluated or outcome.skipped:
+        render_run(out)
+        from lancar_bench.store import RunStore
+
+        print_paper_table(RunStore(out).episodes(), f"{scenario} ({preset})")
+    console.print(
+        f"{len(outcome.trained)} agents trained, {len(outcome.evaluated)} cells evaluated, "
+        f"{outcome.skipped} already done, in {outcome.seconds:.0f} s -> {out}"
+    )
+    if outcome.failures:
+        for key, error in sorted(outcome.failures.items()):
+            errors.print(f"[red]failed:[/red] {key}: {error}", highlight=False, soft_wrap=True)
+        errors.print(f"{len(outcome.failures)} cells failed; rerun with --resume --out {out} to retry them")
+        raise typer.Exit(1)
+
+
+@app.command()
+@reports_errors
+def table(
+    run_dir: Annotated[Path | None, typer.Argument(help="A run folder to re-render.")] = None,
+    from_csv: Annotated[
+        Path | None,
+        typer.Option("--from-csv", help="A long table: method, backbone, case, mean_episodic_reward."),
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="With --from-csv: where to write (default: .).")
+    ] = None,
+) -> None:
+    """Re-render a run's tables, summary and figures, or render them from any long CSV."""
+    import pandas as pd
+
+    from lancar_bench.render import render_from_csv, render_run
+
+    if (run_dir is None) == (from_csv is None):
+        raise LancarError("give a RUN_DIR or --from-csv FILE (one of them)")
+    if run_dir is not None:
+        written = render_run(run_dir)
+        from lancar_bench.store import RunStore
+
+        print_paper_table(RunStore(run_dir).episodes(), str(run_dir))
+    else:
+        written = render_from_csv(from_csv, out or Path("."))
+        print_paper_table(pd.read_csv(from_csv), str(from_csv))
+        console.print((out or Path(".")).joinpath("summary.md").read_text(), markup=False, highlight=False)
+    console.print("wrote " + ", ".join(str(p) for p in written))
+
+
 if __name__ == "__main__":
     app()

@@ -13,19 +13,36 @@ from lancar_bench.encoders.base import PHASES, ContextEncoder, Phase
 from lancar_bench.errors import LancarError
 from lancar_bench.scenarios import ScenarioTerrain
 
+SELECTORS = ("random", "cycle")
+
 
 class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
     """Each episode walks one of ``terrains``; the observation is ``[sensors, context]``.
 
-    The terrain is ``options["terrain_id"]`` when given, else drawn uniformly with the env's
-    seeded generator (domain randomisation). Context is fixed within an episode, the paper's
-    assumption. ``info`` gains ``terrain_id`` and ``context`` (the levels the agent saw).
+    The terrain is ``options["terrain_id"]`` when given, else chosen by ``selector`` (domain
+    randomisation, seeded by the first seeded reset): ``"random"`` draws uniformly per episode;
+    ``"cycle"`` walks a seeded permutation of the terrains in order, so episode k and episode
+    k + len(terrains) share a terrain (ARS uses this to pair +delta and -delta). Context is fixed
+    within an episode, the paper's assumption. ``info`` gains ``terrain_id`` and ``context``.
     """
 
     def __init__(
-        self, env: gym.Env, encoder: ContextEncoder, terrains: Sequence[ScenarioTerrain], phase: Phase
+        self,
+        env: gym.Env,
+        encoder: ContextEncoder,
+        terrains: Sequence[ScenarioTerrain],
+        phase: Phase,
+        selector: str = "random",
     ) -> None:
-        gym.utils.RecordConstructorArgs.__init__(self, encoder=encoder, terrains=terrains, phase=phase)
+        gym.utils.RecordConstructorArgs.__init__(
+            self, encoder=encoder, terrains=terrains, phase=phase, selector=selector
+        )
+        if selector not in SELECTORS:
+            raise LancarError(
+                f"unknown terrain selector {selector!r}; valid selectors are {', '.join(SELECTORS)}"
+            )
+        self.selector = selector
+        self._cycle_position = 0
         gym.Wrapper.__init__(self, env)
         if phase not in PHASES:
             raise LancarError(f"unknown phase {phase!r}; valid phases are {', '.join(PHASES)}")
@@ -41,14 +58,20 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self._context_info: dict[str, Any] = {}
         # Own generator for the terrain draw, so choosing a terrain never costs an extra reset.
         self._terrain_rng = np.random.default_rng()
+        self._order = np.arange(len(self.terrains))
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict]:
         """Choose the terrain, reset the inner env on it, and encode its context."""
         options = dict(options or {})
         if seed is not None:
             self._terrain_rng = np.random.default_rng(seed)
+            self._order = self._terrain_rng.permutation(len(self.terrains))
+            self._cycle_position = 0
         terrain_id = options.pop("terrain_id", None)
-        if terrain_id is None:
+        if terrain_id is None and self.selector == "cycle":
+            terrain = self.terrains[int(self._order[self._cycle_position % len(self.terrains)])]
+            self._cycle_position += 1
+        elif terrain_id is None:
             terrain = self.terrains[int(self._terrain_rng.integers(len(self.terrains)))]
         elif terrain_id in self._by_id:
             terrain = self._by_id[terrain_id]

@@ -56,7 +56,10 @@ class QuadrupedEnv(gym.Env):
     ``Box(-1, 1, (14,))``: ``[0]`` clearance-height modulation (× ``clearance_scale`` m),
     ``[1]`` penetration-depth modulation (× ``penetration_scale`` m), ``[2:14]`` per-leg
     (x, y, z) foot-position residuals in leg order FR, FL, RR, RL (× ``residual_scale`` m).
-    The scales are in the robot spec (``lancar_bench/envs/robots/a1.toml``).
+    The scales are in the robot spec (``lancar_bench/envs/robots/a1.toml``). Actions pass a
+    first-order low-pass filter, ``a_t = α·action + (1 − α)·a_{t−1}`` with ``α = action_filter``
+    (0.2: a 40 ms time constant, about 4 Hz): unfiltered, 2 mm of white noise on the foot targets
+    shakes the trotting body by ±0.15 rad, and no policy that perturbs its actions (ARS) could learn.
 
     ## Observation space
     ``Box((16,))``: roll, pitch (rad, ±π); body angular velocity (3, rad/s, body frame,
@@ -90,6 +93,7 @@ class QuadrupedEnv(gym.Env):
     ``solver_iterations``   20       PyBullet constraint-solver iterations per physics step
     ``obs_noise_std``       0.0      std of Gaussian noise on the 8 IMU readings
     ``reset_noise_scale``   0.02     uniform noise (rad) on the initial joint angles
+    ``action_filter``       0.2      low-pass factor α on actions (1: no filter)
     ``render_mode``         None     ``"rgb_array"`` renders with TinyRenderer (no GPU)
     ``render_size``         (320,    width, height of rendered frames
                             240)
@@ -110,6 +114,7 @@ class QuadrupedEnv(gym.Env):
         solver_iterations: int = 20,
         obs_noise_std: float = 0.0,
         reset_noise_scale: float = 0.02,
+        action_filter: float = 0.2,
         render_mode: str | None = None,
         render_size: tuple[int, int] = (320, 240),
     ) -> None:
@@ -121,6 +126,8 @@ class QuadrupedEnv(gym.Env):
             raise ValueError(f"unknown render_mode {render_mode!r}; valid: rgb_array or None")
         if physics_substeps < 1 or solver_iterations < 1:
             raise ValueError("physics_substeps and solver_iterations must be at least 1")
+        if not 0.0 < action_filter <= 1.0:
+            raise ValueError(f"action_filter={action_filter} must be in (0, 1] (1 means no filtering)")
         self.spec_robot: RobotSpec = load_robot_spec(robot)
         self.default_terrain = Terrain.from_mapping(terrain)
         self.reward_mode = reward_mode
@@ -130,6 +137,7 @@ class QuadrupedEnv(gym.Env):
         self.solver_iterations = int(solver_iterations)
         self.obs_noise_std = float(obs_noise_std)
         self.reset_noise_scale = float(reset_noise_scale)
+        self.action_filter = float(action_filter)
         self.render_mode = render_mode
         self.render_size = render_size
 
@@ -251,6 +259,7 @@ class QuadrupedEnv(gym.Env):
         for _ in range(int(0.2 / CONTROL_DT) * self.physics_substeps):
             client.stepSimulation()
         self._steps = 0
+        self._filtered_action = np.zeros(ACTION_DIM)
         self._gait_state = self.gait.state(0.0)
         self._terrain_values = self.terrain.as_dict()
         pos, _ = client.getBasePositionAndOrientation(self._robot)
@@ -267,6 +276,10 @@ class QuadrupedEnv(gym.Env):
             raise RuntimeError("call reset() before step()")
         spec, scale = self.spec_robot, self.spec_robot.action
         a = np.minimum(np.maximum(np.asarray(action, dtype=float).reshape(ACTION_DIM), -1.0), 1.0)
+        # First-order low-pass on the commands, as the actuators' bandwidth would be (see docstring).
+        a = self._filtered_action = (
+            self.action_filter * a + (1.0 - self.action_filter) * self._filtered_action
+        )
         clearance = max(0.0, spec.gait.clearance_height + a[0] * scale.clearance_scale)
         penetration = max(0.0, spec.gait.penetration_depth + a[1] * scale.penetration_scale)
         feet = self._nominal_feet + self.gait.foot_offsets_at(self._gait_state, clearance, penetration)

@@ -1,0 +1,84 @@
+"""Does ARS learn? Mean evaluation reward of the initial policy and of the trained one.
+
+Usage::
+
+    python benchmarks/ars_learns.py [--preset quick] [--method embedding] [--seed 0] [--episodes 4]
+
+The initial ARS policy is the zero linear policy, i.e. the open-loop trot. Both policies are
+evaluated deterministically on every training terrain of ``lancar-paper`` with the same fixed
+evaluation seeds and the preset's episode length. The last line reads
+``before=<mean> after=<mean> gain=<after - before>``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from lancar_bench.evaluation import evaluate
+from lancar_bench.registry import load_scenario
+from lancar_bench.training import TrainingEnvFactory, build_backbone, load_agent, resolve_config, train
+
+
+def report(label: str, results) -> float:
+    mean = statistics.mean(r.reward for r in results)
+    by_terrain: dict[str, list[float]] = {}
+    for r in results:
+        by_terrain.setdefault(r.terrain_id, []).append(r.reward)
+    cells = ", ".join(f"{k}={statistics.mean(v):.0f}" for k, v in by_terrain.items())
+    falls = sum(r.fell for r in results)
+    print(f"{label}: mean={mean:.1f} falls={falls}/{len(results)} per terrain: {cells}", flush=True)
+    return mean
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--preset", default="quick")
+    parser.add_argument("--method", default="embedding")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--episodes", type=int, default=4, help="evaluation episodes per training terrain")
+    parser.add_argument("--train-steps", type=int, default=None)
+    args = parser.parse_args()
+    config = resolve_config(
+        "ars", args.method, preset=args.preset, seed=args.seed, train_steps=args.train_steps
+    )
+    pack = load_scenario(config.scenario)
+    initial = build_backbone(config)
+    initial.build(TrainingEnvFactory(config, initial.terrain_selector), 1, config.seed)
+    before = report(
+        "before (initial zero policy)",
+        evaluate(
+            initial.predict, pack, config.method, pack.training, "train", args.episodes, config.episode_steps
+        ),
+    )
+    initial.close()
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        train(config, Path(folder) / "agent")
+        seconds = time.perf_counter() - start
+        rate = config.train_steps / seconds
+        print(f"trained {config.train_steps} steps in {seconds:.0f} s ({rate:.0f} steps/s)")
+        trained, _ = load_agent(Path(folder) / "agent")
+        after = report(
+            "after (trained)",
+            evaluate(
+                trained.predict,
+                pack,
+                config.method,
+                pack.training,
+                "train",
+                args.episodes,
+                config.episode_steps,
+            ),
+        )
+    print(
+        f"preset={config.preset} method={config.method} "
+        f"before={before:.1f} after={after:.1f} gain={after - before:.1f}"
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,113 @@
+"""The backbone interface: build from envs, config and seed; learn; predict; save; load."""
+
+from __future__ import annotations
+
+import tomllib
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+
+from lancar_bench.errors import LancarError
+
+EnvFactory = Callable[[int], Callable[[], gym.Env]]
+"""``make_env(rank)`` returns a no-argument function that builds one (Monitor-wrapped) env."""
+
+
+@dataclass(frozen=True)
+class TrainingProgress:
+    """One point of a training curve."""
+
+    steps: int
+    episodes: int
+    mean_episode_reward: float | None
+    wall_seconds: float
+
+
+ProgressCallback = Callable[[TrainingProgress], None]
+
+
+def default_hyperparameters(name: str) -> dict[str, Any]:
+    """The data table ``lancar_bench/backbones/<name>.toml`` of a built-in backbone."""
+    entry = resources.files("lancar_bench.backbones") / f"{name}.toml"
+    return tomllib.loads(entry.read_text())
+
+
+def merge_hyperparameters(
+    defaults: Mapping[str, Any], overrides: Mapping[str, Any], source: str
+) -> dict[str, Any]:
+    """Defaults updated by overrides; an unknown key names the valid ones."""
+    unknown = sorted(set(overrides) - set(defaults))
+    if unknown:
+        raise LancarError(
+            f"{source}: unknown hyper-parameter {', '.join(map(repr, unknown))}; "
+            f"valid ones are {', '.join(sorted(defaults))}"
+        )
+    merged = dict(defaults)
+    for key, value in overrides.items():
+        default = defaults[key]
+        if isinstance(default, bool) and not isinstance(value, bool):
+            raise LancarError(f"{source}: {key} must be true or false, got {value!r}")
+        if isinstance(default, (int, float)) and not isinstance(default, bool):
+            if not isinstance(value, (int, float)) or isinstance(value, bool):
+                raise LancarError(f"{source}: {key} must be a number, got {value!r}")
+            value = type(default)(value) if isinstance(default, float) or float(value).is_integer() else value
+        merged[key] = value
+    return merged
+
+
+class Backbone(ABC):
+    """An RL algorithm behind one small interface, registered under ``lancar_bench.backbones``.
+
+    The runner calls, in order: ``Backbone(hyperparameters)``, :meth:`build`, :meth:`learn`,
+    :meth:`save`; evaluation uses :meth:`load` and :meth:`predict`. ``predict`` takes raw
+    observations: a backbone that normalises observations does so itself.
+    """
+
+    name: ClassVar[str] = "backbone"
+
+    def __init__(self, hyperparameters: Mapping[str, Any] | None = None) -> None:
+        self.hyperparameters = merge_hyperparameters(
+            self.default_hyperparameters(), hyperparameters or {}, source=f"backbone {self.name}"
+        )
+
+    @classmethod
+    def default_hyperparameters(cls) -> dict[str, Any]:
+        """This backbone's hyper-parameter table (data, overridable)."""
+        return default_hyperparameters(cls.name)
+
+    @property
+    def terrain_selector(self) -> str:
+        """How training episodes pick a terrain ("random" or "cycle")."""
+        return str(self.hyperparameters.get("terrain_selector", "random"))
+
+    @abstractmethod
+    def build(self, make_env: EnvFactory, n_envs: int, seed: int) -> None:
+        """Create the model on ``n_envs`` envs (processes where the algorithm can use them)."""
+
+    @abstractmethod
+    def learn(
+        self, total_steps: int, on_progress: ProgressCallback | None = None, log_every: int = 1000
+    ) -> None:
+        """Train for ``total_steps`` env steps, reporting progress about every ``log_every`` steps."""
+
+    @abstractmethod
+    def predict(self, observation: np.ndarray, deterministic: bool = True) -> np.ndarray:
+        """The action for one raw observation."""
+
+    @abstractmethod
+    def save(self, folder: Path) -> list[Path]:
+        """Write the model (and normaliser state, if any) into ``folder``; return the files."""
+
+    @classmethod
+    @abstractmethod
+    def load(cls, folder: Path, hyperparameters: Mapping[str, Any] | None = None) -> Backbone:
+        """A backbone ready to :meth:`predict`, from what :meth:`save` wrote."""
+
+    def close(self) -> None:  # noqa: B027 - optional hook
+        """Release envs and worker processes."""

@@ -1,0 +1,97 @@
+"""Evaluate a trained policy on scenario terrains: fixed, recorded seeds; one record per episode."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from lancar_bench.encoders.base import Phase
+from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
+
+EVALUATION_SEED_BASE = 1_000_000  # far from training seeds, so evaluation never replays training
+
+
+def evaluation_seeds(episodes: int, base: int = EVALUATION_SEED_BASE) -> list[int]:
+    """The reset seed of each evaluation episode: the same for every method and backbone."""
+    return [base + episode for episode in range(episodes)]
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """One evaluation episode."""
+
+    terrain_id: str
+    episode: int
+    seed: int
+    reward: float
+    distance: float
+    steps: int
+    fell: bool
+    context: Mapping[str, str | None]
+
+    def as_dict(self) -> dict[str, Any]:
+        """Flat-ish dict for tables."""
+        return asdict(self)
+
+
+def run_episode(
+    env: gym.Env, act: Callable[[np.ndarray], np.ndarray], seed: int, terrain_id: str
+) -> EpisodeResult:
+    """One episode of ``act`` on ``terrain_id`` from reset ``seed``."""
+    obs, info = env.reset(seed=seed, options={"terrain_id": terrain_id})
+    total, steps = 0.0, 0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(act(obs))
+        total += float(reward)
+        steps += 1
+        if terminated or truncated:
+            break
+    return EpisodeResult(
+        terrain_id=terrain_id,
+        episode=-1,
+        seed=seed,
+        reward=total,
+        distance=float(info["distance"]),
+        steps=steps,
+        fell=bool(info["fell"]),
+        context=dict(info["context"]),
+    )
+
+
+def evaluate(
+    act: Callable[[np.ndarray], np.ndarray],
+    pack: ScenarioPack,
+    method: str,
+    terrains: Sequence[ScenarioTerrain],
+    phase: Phase,
+    episodes: int,
+    episode_steps: int,
+    encoder_options: Mapping[str, Any] | None = None,
+    seed_base: int = EVALUATION_SEED_BASE,
+    env_options: Mapping[str, Any] | None = None,
+) -> list[EpisodeResult]:
+    """``episodes`` episodes on each of ``terrains``, the policy seeing ``method``'s context."""
+    import lancar_bench
+    from lancar_bench.encoders.wrapper import ContextObservationWrapper
+    from lancar_bench.registry import load_encoder
+
+    encoder = load_encoder(method, pack, **dict(encoder_options or {}))
+    env = ContextObservationWrapper(
+        gym.make(lancar_bench.ENV_ID, max_episode_steps=episode_steps, **dict(env_options or {})),
+        encoder,
+        terrains,
+        phase,
+    )
+    results = []
+    try:
+        for terrain in terrains:
+            for episode, seed in enumerate(evaluation_seeds(episodes, seed_base)):
+                result = run_episode(env, act, seed, terrain.id)
+                results.append(EpisodeResult(**{**result.as_dict(), "episode": episode}))
+    finally:
+        env.close()
+    return results

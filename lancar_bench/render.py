@@ -1,0 +1,48 @@
+"""Writing a run's tables, summary and figures from its saved results."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from lancar_bench.errors import LancarError
+from lancar_bench.figures import load_curves, plot_training_curves
+from lancar_bench.report import normalise_results, summary_markdown, to_latex, to_markdown
+from lancar_bench.store import RunStore, write_text_atomic
+
+
+def write_tables(frame: pd.DataFrame, out_dir: Path) -> list[Path]:
+    """``table.tex``, ``table.md`` and ``summary.md`` for a results table."""
+    out_dir = Path(out_dir)
+    outputs = {
+        "table.tex": to_latex(frame),
+        "table.md": to_markdown(frame),
+        "summary.md": summary_markdown(frame),
+    }
+    for name, text in outputs.items():
+        write_text_atomic(out_dir / name, text)
+    return [out_dir / name for name in outputs]
+
+
+def render_run(root: Path) -> list[Path]:
+    """Re-render everything of a run folder from its cells and agents."""
+    store = RunStore(Path(root))
+    store.read_record()
+    episodes = store.write_episodes()
+    written = [store.root / "episodes.csv", *write_tables(episodes, store.root)]
+    written += plot_training_curves(load_curves(store.agents), store.root)
+    return written
+
+
+def render_from_csv(path: Path, out_dir: Path) -> list[Path]:
+    """Tables and summary from any long table with method, backbone, case, mean_episodic_reward."""
+    path = Path(path)
+    try:
+        frame = pd.read_csv(path)
+    except FileNotFoundError:
+        raise LancarError(f"no such file: {path}") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as error:
+        raise LancarError(f"{path}: not a CSV table ({error})") from None
+    normalise_results(frame, source=str(path))
+    return write_tables(frame, out_dir)

@@ -1,0 +1,308 @@
+"""Tables and summaries in the layout of the paper's Table III, from a tidy long table.
+
+Everything here is a pure function of a pandas DataFrame with (at least) the columns
+``method, backbone, case, mean_episodic_reward`` (and ``context_level`` where known). Raw episodes
+are aggregated at report time; with several seeds, cells carry a 95% bootstrap confidence
+interval over seeds and the interquartile mean (rliable's recommendations).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+
+from lancar_bench.errors import LancarError
+
+REQUIRED_COLUMNS = ("method", "backbone", "case", "mean_episodic_reward")
+METHOD_ALIASES = {
+    "no-context": "none",
+    "nocontext": "none",
+    "no context": "none",
+    "lancar-indexing": "indexing",
+    "lancar (indexing)": "indexing",
+    "lancar-embedding": "embedding",
+    "lancar (embedding)": "embedding",
+}
+METHOD_LABELS = {
+    "none": "No-Context",
+    "indexing": "LANCAR (Indexing)",
+    "embedding": "LANCAR (Embedding)",
+    "oracle": "Oracle",
+}
+METHOD_ORDER = ("none", "indexing", "embedding", "oracle")
+BACKBONE_ORDER = ("ars", "sac", "td3", "ppo")
+LEVEL_LABELS = {"low": "Low-Level Context", "high": "High-Level Context"}
+COMPARISONS = (("embedding", "none"), ("embedding", "indexing"), ("indexing", "none"))
+BOOTSTRAP_REPS = 10_000
+BOOTSTRAP_SEED = 0
+
+
+def canonical_method(name: str) -> str:
+    """``"No-Context"`` -> ``"none"``; registry names pass unchanged."""
+    key = str(name).strip().lower()
+    return METHOD_ALIASES.get(key, key)
+
+
+def normalise_results(frame: pd.DataFrame, source: str = "table") -> pd.DataFrame:
+    """Check the columns and bring method and backbone names to registry form."""
+    episode_level = "reward" in frame.columns and "mean_episodic_reward" not in frame.columns
+    needed = [c for c in REQUIRED_COLUMNS if not (episode_level and c == "mean_episodic_reward")]
+    missing = [c for c in needed if c not in frame.columns]
+    if missing:
+        raise LancarError(
+            f"{source}: missing column {', '.join(map(repr, missing))}; "
+            f"a results table needs {', '.join(REQUIRED_COLUMNS)}"
+        )
+    if frame.empty:
+        raise LancarError(f"{source}: no rows")
+    out = frame.copy()
+    out["method"] = out["method"].map(canonical_method)
+    out["backbone"] = out["backbone"].astype(str).str.strip().str.lower()
+    out["case"] = out["case"].astype(str)
+    value = "reward" if episode_level else "mean_episodic_reward"
+    try:
+        out[value] = pd.to_numeric(out[value], errors="raise")
+    except (TypeError, ValueError) as error:
+        raise LancarError(
+            f"{source}: column {value!r} holds a value that is not a number ({error})"
+        ) from None
+    if "context_level" not in out.columns:
+        out["context_level"] = ""
+    return out
+
+
+def _ordered(values: Sequence[str], preferred: Sequence[str]) -> list[str]:
+    seen = list(dict.fromkeys(values))
+    return [v for v in preferred if v in seen] + sorted(v for v in seen if v not in preferred)
+
+
+def case_groups(frame: pd.DataFrame) -> list[tuple[str, list[str]]]:
+    """Column groups: ("Low-Level Context", [A..E]), ("High-Level Context", [F..J])."""
+    levels = frame.drop_duplicates("case").set_index("case")["context_level"].to_dict()
+    cases = sorted(levels)
+    groups: list[tuple[str, list[str]]] = []
+    for level in ("low", "high"):
+        members = [c for c in cases if levels[c] == level]
+        if members:
+            groups.append((LEVEL_LABELS[level], members))
+    rest = [c for c in cases if levels[c] not in ("low", "high")]
+    if rest:
+        groups.append(("Cases", rest))
+    return groups
+
+
+def bootstrap_ci(
+    values: np.ndarray, reps: int = BOOTSTRAP_REPS, seed: int = BOOTSTRAP_SEED
+) -> tuple[float, float]:
+    """95% percentile-bootstrap interval of the mean (seeded, so it is the same every run)."""
+    values = np.asarray(values, dtype=float)
+    if len(values) < 2:
+        return float(values.mean()), float(values.mean())
+    rng = np.random.default_rng(seed)
+    means = rng.choice(values, size=(reps, len(values)), replace=True).mean(axis=1)
+    low, high = np.percentile(means, [2.5, 97.5])
+    return float(low), float(high)
+
+
+def interquartile_mean(values: np.ndarray) -> float:
+    """Mean of the middle 50% of the values (rliable's IQM)."""
+    values = np.sort(np.asarray(values, dtype=float))
+    n = len(values)
+    cut = int(np.floor(0.25 * n))
+    middle = values[cut : n - cut] if n - 2 * cut > 0 else values
+    return float(middle.mean())
+
+
+def aggregate(frame: pd.DataFrame) -> pd.DataFrame:
+    """One row per (method, backbone, case): mean reward and, with seeds, CI and IQM.
+
+    ``frame`` is either episode-level (``reward`` and ``seed`` columns) or already a cell table
+    (``mean_episodic_reward``).
+    """
+    if "reward" in frame.columns and "seed" in frame.columns:
+        per_seed = (
+            frame.groupby(["method", "backbone", "case", "context_level", "seed"], as_index=False)["reward"]
+            .mean()
+            .rename(columns={"reward": "mean_episodic_reward"})
+        )
+    else:
+        per_seed = frame.assign(seed=0)
+    rows = []
+    for key, group in per_seed.groupby(["method", "backbone", "case", "context_level"]):
+        scores = group["mean_episodic_reward"].to_numpy()
+        low, high = bootstrap_ci(scores)
+        rows.append(
+            {
+                "method": key[0],
+                "backbone": key[1],
+                "case": key[2],
+                "context_level": key[3],
+                "mean_episodic_reward": float(scores.mean()),
+                "seeds": len(scores),
+                "ci_low": low,
+                "ci_high": high,
+                "iqm": interquartile_mean(scores),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def paper_table(frame: pd.DataFrame) -> pd.DataFrame:
+    """The Table III pivot: rows (method, backbone), columns cases, values mean reward."""
+    cells = aggregate(normalise_results(frame))
+    pivot = cells.pivot_table(
+        index=["method", "backbone"], columns="case", values="mean_episodic_reward", aggfunc="mean"
+    )
+    methods = _ordered(cells["method"], METHOD_ORDER)
+    backbones = _ordered(cells["backbone"], BACKBONE_ORDER)
+    index = [(m, b) for m in methods for b in backbones if (m, b) in pivot.index]
+    return pivot.reindex(index)
+
+
+def _cell_text(cells: pd.DataFrame, method: str, backbone: str, case: str, scale: float) -> tuple[str, float]:
+    match = cells[(cells.method == method) & (cells.backbone == backbone) & (cells.case == case)]
+    if match.empty:
+        return "-", float("nan")
+    row = match.iloc[0]
+    text = f"{row.mean_episodic_reward / scale:.3f}"
+    if row.seeds > 1:
+        half = (row.ci_high - row.ci_low) / 2 / scale
+        text += f" ± {half:.3f}"
+    return text, float(row.mean_episodic_reward)
+
+
+def _table_rows(
+    frame: pd.DataFrame, scale: float
+) -> tuple[list[tuple[str, list[str]]], list[tuple[str, str, list[str], list[bool]]], bool]:
+    data = normalise_results(frame)
+    cells = aggregate(data)
+    groups = case_groups(data)
+    cases = [c for _, members in groups for c in members]
+    pivot = paper_table(data)
+    best = {case: pivot[case].max() for case in cases if case in pivot}
+    rows = []
+    for method, backbone in pivot.index:
+        texts, bold = [], []
+        for case in cases:
+            text, value = _cell_text(cells, method, backbone, case, scale)
+            texts.append(text)
+            bold.append(bool(np.isfinite(value) and value == best.get(case)))
+        rows.append((method, backbone, texts, bold))
+    multi_seed = bool((cells["seeds"] > 1).any())
+    return groups, rows, multi_seed
+
+
+def to_markdown(frame: pd.DataFrame, scale: float = 1e3) -> str:
+    """Table III as Markdown: mean episodic reward ×10³, best per column in bold."""
+    groups, rows, multi_seed = _table_rows(frame, scale)
+    cases = [c for _, members in groups for c in members]
+    group_row = (
+        "| | | "
+        + " | ".join((label if i == 0 else "") for label, members in groups for i, _ in enumerate(members))
+        + " |"
+    )
+    header = "| Method | Backbone | " + " | ".join(cases) + " |"
+    lines = [group_row, "|" + "---|" * (len(cases) + 2), header]
+    for method, backbone, texts, bold in rows:
+        shown = [f"**{t}**" if b else t for t, b in zip(texts, bold, strict=True)]
+        lines.append(
+            f"| {METHOD_LABELS.get(method, method)} | {backbone.upper()} | " + " | ".join(shown) + " |"
+        )
+    note = f"Mean episodic reward (×10^{int(np.log10(scale))}); best per column in bold."
+    if multi_seed:
+        note += " With several seeds: mean ± half-width of the 95% bootstrap CI over seeds."
+    return "\n".join(lines) + f"\n\n{note}\n"
+
+
+def to_latex(frame: pd.DataFrame, scale: float = 1e3) -> str:
+    r"""Table III as a booktabs ``tabular``, ready to ``\input``."""
+    groups, rows, multi_seed = _table_rows(frame, scale)
+    cases = [c for _, members in groups for c in members]
+    lines = [
+        "% Generated by lancar-bench; needs \\usepackage{booktabs}.",
+        "\\begin{tabular}{ll" + "c" * len(cases) + "}",
+        "\\toprule",
+    ]
+    spans, rules, column = [], [], 3
+    for label, members in groups:
+        spans.append(f"\\multicolumn{{{len(members)}}}{{c}}{{{label}}}")
+        rules.append(f"\\cmidrule(lr){{{column}-{column + len(members) - 1}}}")
+        column += len(members)
+    lines.append(" & & " + " & ".join(spans) + " \\\\")
+    lines.append(" ".join(rules))
+    lines.append("Method & Backbone & " + " & ".join(cases) + " \\\\")
+    lines.append("\\midrule")
+    previous = None
+    for method, backbone, texts, bold in rows:
+        if previous is not None and method != previous:
+            lines.append("\\midrule")
+        label = METHOD_LABELS.get(method, method) if method != previous else ""
+        shown = [
+            (f"\\textbf{{{t}}}" if b else t).replace("±", "$\\pm$") for t, b in zip(texts, bold, strict=True)
+        ]
+        lines.append(f"{label} & {backbone.upper()} & " + " & ".join(shown) + " \\\\")
+        previous = method
+    lines += ["\\bottomrule", "\\end{tabular}"]
+    caption = f"% Mean episodic reward ($\\times 10^{int(np.log10(scale))}$); best per column in bold."
+    if multi_seed:
+        caption += " Mean $\\pm$ half-width of the 95\\% bootstrap CI over seeds."
+    return "\n".join(lines) + "\n" + caption + "\n"
+
+
+def comparisons(frame: pd.DataFrame) -> pd.DataFrame:
+    """The paper's comparisons: relative difference of case-averaged rewards, in percent.
+
+    For each backbone and context level: ``(mean_a - mean_b) / |mean_b| * 100``, where each mean
+    is over that level's cases, for Embedding vs No-Context, Embedding vs Indexing and
+    Indexing vs No-Context.
+    """
+    cells = aggregate(normalise_results(frame))
+    means = cells.groupby(["backbone", "context_level", "method"])["mean_episodic_reward"].mean()
+    rows = []
+    for backbone in _ordered(cells["backbone"], BACKBONE_ORDER):
+        for level in _ordered(cells["context_level"], ("low", "high")):
+            for a, b in COMPARISONS:
+                if (backbone, level, a) in means and (backbone, level, b) in means:
+                    mean_a, mean_b = means[(backbone, level, a)], means[(backbone, level, b)]
+                    rows.append(
+                        {
+                            "backbone": backbone,
+                            "context_level": level,
+                            "comparison": f"{METHOD_LABELS[a]} vs {METHOD_LABELS[b]}",
+                            "mean_a": mean_a,
+                            "mean_b": mean_b,
+                            "relative_difference_percent": round(100.0 * (mean_a - mean_b) / abs(mean_b), 1),
+                        }
+                    )
+    return pd.DataFrame(rows)
+
+
+def summary_markdown(frame: pd.DataFrame) -> str:
+    """``summary.md``: the comparisons as the paper states them, one table per context level."""
+    table = comparisons(frame)
+    if table.empty:
+        return "# Summary\n\nNo pair of the methods none, indexing and embedding to compare.\n"
+    lines = [
+        "# Summary",
+        "",
+        "Relative difference of the case-averaged mean episodic rewards, as the paper computes it:",
+        "(mean of method A over the level's cases − mean of method B) / |mean of B|, in percent.",
+    ]
+    for level in _ordered(table["context_level"], ("low", "high")):
+        part = table[table.context_level == level]
+        title = LEVEL_LABELS.get(level, "All cases")
+        lines += [
+            "",
+            f"## {title}",
+            "",
+            "| Backbone | Comparison | A | B | difference |",
+            "|---|---|---|---|---|",
+        ]
+        for row in part.itertuples():
+            lines.append(
+                f"| {row.backbone.upper()} | {row.comparison} | {row.mean_a:.1f} | {row.mean_b:.1f} | "
+                f"{row.relative_difference_percent:+.1f}% |"
+            )
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,209 @@
+"""A run's folder: what is written where, atomically, and how it is read back.
+
+::
+
+    <out>/config.json                  resolved configuration, its hash, versions, git revision, seeds
+    <out>/agents/<method>__<backbone>__s<seed>/   one trained agent (model, curve, config)
+    <out>/cells/<case>__<method>__<backbone>__s<seed>.csv   the episodes of one evaluation cell
+    <out>/episodes.csv (+ .parquet)    every episode, one row each
+    <out>/table.tex, table.md, summary.md, training_curves.png, figures/
+
+Every cell file and agent folder is written under a temporary name and renamed when complete,
+so a run killed at any moment leaves only whole cells; ``--resume`` deletes the leftovers.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from lancar_bench.errors import LancarError
+from lancar_bench.matrix import EvalCell, RunConfig, TrainCell
+
+CONFIG_FILE = "config.json"
+EPISODES_FILE = "episodes.csv"
+EPISODE_COLUMNS = (
+    "run_id",
+    "scenario",
+    "case",
+    "context_level",
+    "method",
+    "backbone",
+    "seed",
+    "episode",
+    "eval_seed",
+    "reward",
+    "distance",
+    "steps",
+    "fell",
+    "translator",
+    "level_restitution",
+    "level_lateral_friction",
+    "level_rolling_friction",
+    "level_stiffness",
+    "level_damping",
+    "config_hash",
+)
+
+
+def git_revision() -> str:
+    """The source tree's git commit (with ``-dirty`` for uncommitted changes), or ``unknown``."""
+    root = Path(__file__).resolve().parents[1]
+    try:
+        head = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10
+        )
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain"], cwd=root, capture_output=True, text=True, timeout=10
+        )
+    except (OSError, subprocess.TimeoutExpired):
+        return "unknown"
+    if head.returncode != 0:
+        return "unknown"
+    return head.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w") as stream:
+            stream.write(text)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+class RunStore:
+    """The folder of one run."""
+
+    def __init__(self, root: Path) -> None:
+        self.root = Path(root)
+        self.agents = self.root / "agents"
+        self.cells = self.root / "cells"
+
+    # ------------------------------------------------------------------ configuration
+    def prepare(self, config: RunConfig, resume: bool, record: dict[str, Any]) -> None:
+        """Start a new run folder, or check that ``--resume`` continues the same configuration."""
+        existing = self.root / CONFIG_FILE
+        if existing.is_file():
+            if not resume:
+                raise LancarError(
+                    f"{self.root} already holds a run; use --resume to continue it, or a new --out"
+                )
+            saved = RunConfig(
+                **{
+                    k: tuple(v) if isinstance(v, list) else v
+                    for k, v in json.loads(existing.read_text())["config"].items()
+                }
+            )
+            if saved.config_hash != config.config_hash:
+                raise LancarError(
+                    f"cannot resume {self.root}: it was made with a different configuration ("
+                    + "; ".join(config.differences(saved))
+                    + ")"
+                )
+            self.clean_partials()
+            return
+        if self.root.exists() and any(self.root.iterdir()) and not resume:
+            raise LancarError(f"{self.root} exists and is not empty; choose a new --out")
+        self.root.mkdir(parents=True, exist_ok=True)
+        write_text_atomic(existing, json.dumps(record, indent=2))
+
+    def read_record(self) -> dict[str, Any]:
+        """The saved ``config.json``."""
+        path = self.root / CONFIG_FILE
+        if not path.is_file():
+            raise LancarError(f"{self.root}: no {CONFIG_FILE}; not a lancar-bench run folder")
+        return json.loads(path.read_text())
+
+    def clean_partials(self) -> None:
+        """Delete what a killed run left half-written (temporary names only)."""
+        for folder in (self.agents, self.cells, self.root):
+            if not folder.is_dir():
+                continue
+            for leftover in folder.glob(".*"):
+                if ".partial-" in leftover.name or leftover.name.endswith(".tmp"):
+                    shutil.rmtree(leftover, ignore_errors=True) if leftover.is_dir() else leftover.unlink(
+                        missing_ok=True
+                    )
+
+    # ------------------------------------------------------------------ cells
+    def agent_dir(self, cell: TrainCell) -> Path:
+        """Folder of one trained agent."""
+        return self.agents / cell.key
+
+    def agent_done(self, cell: TrainCell) -> bool:
+        """Whether the agent finished training (its folder only appears complete)."""
+        return (self.agent_dir(cell) / "config.json").is_file()
+
+    def cell_path(self, cell: EvalCell) -> Path:
+        """CSV of one evaluation cell."""
+        return self.cells / f"{cell.key}.csv"
+
+    def cell_done(self, cell: EvalCell) -> bool:
+        """Whether the evaluation cell is committed."""
+        return self.cell_path(cell).is_file()
+
+    def commit_cell(self, cell: EvalCell, rows: list[dict[str, Any]]) -> None:
+        """Write one evaluation cell atomically."""
+        frame = pd.DataFrame(rows, columns=list(EPISODE_COLUMNS))
+        write_text_atomic(self.cell_path(cell), frame.to_csv(index=False))
+
+    # ------------------------------------------------------------------ results
+    def episodes(self) -> pd.DataFrame:
+        """Every committed episode, in a stable order."""
+        files = sorted(self.cells.glob("*.csv")) if self.cells.is_dir() else []
+        if not files:
+            raise LancarError(f"{self.root}: no evaluation cells yet")
+        frame = pd.concat(
+            [pd.read_csv(f, keep_default_na=False, na_values=[""]) for f in files], ignore_index=True
+        )
+        return frame.sort_values(
+            ["method", "backbone", "seed", "case", "episode"], kind="stable"
+        ).reset_index(drop=True)
+
+    def write_episodes(self) -> pd.DataFrame:
+        """Merge the cells into ``episodes.csv`` (and parquet where pyarrow is installed)."""
+        frame = self.episodes()
+        write_text_atomic(self.root / EPISODES_FILE, frame.to_csv(index=False))
+        try:
+            import pyarrow  # noqa: F401
+        except ImportError:
+            return frame
+        frame.to_parquet(self.root / "episodes.parquet", index=False)
+        return frame
+
+
+def run_record(config: RunConfig, workers: int, run_id: str) -> dict[str, Any]:
+    """What ``config.json`` holds: the configuration, its hash, and what produced it."""
+    from lancar_bench.evaluation import evaluation_seeds
+    from lancar_bench.language.llm_client import default_cache_dir
+    from lancar_bench.training import PRESETS, package_versions
+
+    return {
+        "run_id": run_id,
+        "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        "config": config.as_dict(),
+        "config_hash": config.config_hash,
+        "preset": PRESETS[config.preset],
+        "training_seeds": list(config.seeds),
+        "evaluation_seeds": evaluation_seeds(config.episodes, config.evaluation_seed_base),
+        "translator": {
+            "name": config.translator,
+            "cache": str(default_cache_dir()) if config.translator == "llm" else None,
+        },
+        "workers": workers,
+        "git_revision": git_revision(),
+        "versions": package_versions(),
+    }

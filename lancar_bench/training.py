@@ -1,0 +1,221 @@
+"""Training: domain randomisation over a scenario pack's training terrains, one agent per call.
+
+Every training episode walks one of the pack's training terrains, and the context wrapper
+attaches that terrain's context for the chosen method (encoder). What a trained agent leaves in
+its folder: ``model.zip``, ``normaliser.json`` (observation statistics, when used),
+``training_curve.csv`` (step, episodes, mean episode reward, wall seconds) and ``config.json``
+(the resolved configuration). The folder is written under a temporary name and renamed when
+complete, so a killed run never leaves a half-written agent.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import platform
+import shutil
+import tomllib
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from importlib import metadata, resources
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+
+from lancar_bench.errors import LancarError
+
+CONFIG_FILE = "config.json"
+CURVE_FILE = "training_curve.csv"
+CURVE_COLUMNS = ("step", "episodes", "mean_episode_reward", "wall_seconds")
+PRESETS: dict[str, Any] = tomllib.loads((resources.files("lancar_bench") / "presets.toml").read_text())
+
+
+@dataclass(frozen=True)
+class TrainingConfig:
+    """Everything that decides a trained agent; saved as ``config.json``."""
+
+    backbone: str
+    method: str
+    scenario: str = "lancar-paper"
+    preset: str = "quick"
+    seed: int = 0
+    train_steps: int = 0
+    episode_steps: int = 0
+    n_envs: int = 1
+    hyperparameters: dict[str, Any] = field(default_factory=dict)
+    encoder_options: dict[str, Any] = field(default_factory=dict)
+    env_options: dict[str, Any] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return asdict(self)
+
+
+def preset_names() -> list[str]:
+    """The preset names, in file order."""
+    return list(PRESETS)
+
+
+def resolve_config(
+    backbone: str,
+    method: str,
+    preset: str = "quick",
+    seed: int = 0,
+    scenario: str = "lancar-paper",
+    train_steps: int | None = None,
+    episode_steps: int | None = None,
+    n_envs: int | None = None,
+    hyperparameters: Mapping[str, Any] | None = None,
+    encoder_options: Mapping[str, Any] | None = None,
+    env_options: Mapping[str, Any] | None = None,
+) -> TrainingConfig:
+    """Check every name and merge backbone defaults, the preset and explicit overrides."""
+    from lancar_bench.backbones.base import merge_hyperparameters
+    from lancar_bench.registry import load_plugin, load_scenario, resolve
+
+    if preset not in PRESETS:
+        raise LancarError(f"unknown preset {preset!r}; valid presets are {', '.join(PRESETS)}")
+    resolve("encoders", method)
+    backbone_class = load_plugin("backbones", backbone)
+    load_scenario(scenario)
+    budget = PRESETS[preset].get(backbone, {})
+    hp = merge_hyperparameters(
+        backbone_class.default_hyperparameters(), budget.get("hyperparameters", {}), f"preset {preset}"
+    )
+    hp = merge_hyperparameters(hp, hyperparameters or {}, "--hp")
+    steps = int(train_steps if train_steps is not None else budget.get("train_steps", 0))
+    limit = int(episode_steps if episode_steps is not None else PRESETS[preset]["episode_steps"])
+    workers = int(n_envs if n_envs is not None else budget.get("n_envs", 1))
+    for name, value in (("train steps", steps), ("episode steps", limit), ("n_envs", workers)):
+        if value < 1:
+            raise LancarError(f"{name} must be at least 1, got {value}")
+    return TrainingConfig(
+        backbone=backbone,
+        method=method,
+        scenario=scenario,
+        preset=preset,
+        seed=int(seed),
+        train_steps=steps,
+        episode_steps=limit,
+        n_envs=workers,
+        hyperparameters=hp,
+        encoder_options=dict(encoder_options or {}),
+        env_options=dict(env_options or {}),
+    )
+
+
+class TrainingEnvFactory:
+    """Picklable ``make_env(rank)``: builds the context-wrapped, Monitor-wrapped training env.
+
+    It runs inside worker processes too, so it carries names, not objects.
+    """
+
+    def __init__(self, config: TrainingConfig, selector: str, phase: str = "train") -> None:
+        self.scenario, self.method = config.scenario, config.method
+        self.episode_steps, self.selector, self.phase = config.episode_steps, selector, phase
+        self.encoder_options = dict(config.encoder_options)
+        self.env_options = dict(config.env_options)
+
+    def __call__(self, rank: int):
+        """A no-argument builder of the env for worker ``rank``."""
+
+        def build() -> gym.Env:
+            from stable_baselines3.common.monitor import Monitor
+
+            import lancar_bench
+            from lancar_bench.encoders.wrapper import ContextObservationWrapper
+            from lancar_bench.registry import load_encoder, load_scenario
+
+            pack = load_scenario(self.scenario)
+            encoder = load_encoder(self.method, pack, **self.encoder_options)
+            env = gym.make(lancar_bench.ENV_ID, max_episode_steps=self.episode_steps, **self.env_options)
+            env = ContextObservationWrapper(env, encoder, pack.training, self.phase, selector=self.selector)
+            return Monitor(env)
+
+        return build
+
+
+def package_versions() -> dict[str, str]:
+    """Versions of the packages that decide the numbers."""
+    versions = {"python": platform.python_version()}
+    for name in (
+        "lancar-bench",
+        "gymnasium",
+        "pybullet",
+        "numpy",
+        "torch",
+        "stable-baselines3",
+        "sb3-contrib",
+    ):
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return versions
+
+
+def write_curve(path: Path, rows: list[Any]) -> None:
+    """The training curve as CSV."""
+    with path.open("w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(CURVE_COLUMNS)
+        for row in rows:
+            reward = "" if row.mean_episode_reward is None else f"{row.mean_episode_reward:.6g}"
+            writer.writerow([row.steps, row.episodes, reward, f"{row.wall_seconds:.3f}"])
+
+
+def build_backbone(config: TrainingConfig) -> Any:
+    """An untrained backbone with the config's hyper-parameters."""
+    from lancar_bench.registry import load_plugin
+
+    return load_plugin("backbones", config.backbone)(config.hyperparameters)
+
+
+def train(config: TrainingConfig, out: Path, on_progress: Any = None, log_every: int | None = None) -> Path:
+    """Train one agent and write its folder ``out``; return ``out``.
+
+    ``out`` must not exist yet (nothing is overwritten); it appears complete or not at all.
+    """
+    out = Path(out)
+    if out.exists():
+        raise LancarError(f"output folder {str(out)!r} already exists; choose a new --out")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    partial = out.with_name(f".{out.name}.partial-{os.getpid()}")
+    shutil.rmtree(partial, ignore_errors=True)
+    partial.mkdir()
+    backbone = build_backbone(config)
+    try:
+        backbone.build(TrainingEnvFactory(config, backbone.terrain_selector), config.n_envs, config.seed)
+        every = log_every or max(config.train_steps // 100, config.episode_steps)
+        backbone.learn(config.train_steps, on_progress=on_progress, log_every=every)
+        backbone.save(partial)
+        write_curve(partial / CURVE_FILE, backbone.curve)
+        record = {
+            "config": config.as_dict(),
+            "versions": package_versions(),
+            "files": sorted(p.name for p in partial.iterdir()) + [CONFIG_FILE],
+        }
+        (partial / CONFIG_FILE).write_text(json.dumps(record, indent=2))
+        os.replace(partial, out)
+    except BaseException:
+        shutil.rmtree(partial, ignore_errors=True)
+        raise
+    finally:
+        backbone.close()
+    return out
+
+
+def load_agent(folder: Path) -> tuple[Any, TrainingConfig]:
+    """A trained agent's backbone (ready to predict) and its config."""
+    folder = Path(folder)
+    try:
+        record = json.loads((folder / CONFIG_FILE).read_text())
+    except FileNotFoundError:
+        raise LancarError(f"{folder}: no {CONFIG_FILE}; not a trained agent folder") from None
+    config = TrainingConfig(**record["config"])
+    from lancar_bench.registry import load_plugin
+
+    backbone = load_plugin("backbones", config.backbone).load(folder, config.hyperparameters)
+    return backbone, config

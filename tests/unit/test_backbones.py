@@ -1,0 +1,55 @@
+import pytest
+
+from lancar_bench.backbones.base import default_hyperparameters, merge_hyperparameters
+from lancar_bench.errors import LancarError
+from lancar_bench.registry import PluginError, load_plugin, plugin_names
+from lancar_bench.training import PRESETS, resolve_config
+
+BACKBONES = ("ars", "sac", "td3", "ppo")
+
+
+def test_the_four_backbones_are_registered_plugins():
+    assert set(BACKBONES) <= set(plugin_names("backbones"))
+    for name in BACKBONES:
+        assert load_plugin("backbones", name).name == name
+
+
+def test_ars_has_the_papers_hyperparameters():
+    hp = default_hyperparameters("ars")
+    assert (hp["n_delta"], hp["learning_rate"], hp["delta_std"]) == (16, 0.03, 0.05)
+    assert hp["policy"] == "LinearPolicy" and hp["normalize_observations"] is True
+
+
+@pytest.mark.parametrize("preset", ["smoke", "quick", "paper"])
+def test_every_preset_budgets_every_backbone(preset):
+    assert PRESETS[preset]["episode_steps"] >= 1
+    for name in BACKBONES:
+        config = resolve_config(name, "embedding", preset=preset)
+        assert config.train_steps >= 1 and config.n_envs >= 1
+    assert resolve_config("sac", "none", preset="paper").train_steps == 2_000_000
+    assert PRESETS["paper"]["episode_steps"] == 5000
+
+
+def test_quick_gives_ars_and_ppo_far_more_steps_than_sac_and_td3():
+    steps = {name: resolve_config(name, "none").train_steps for name in BACKBONES}
+    assert min(steps["ars"], steps["ppo"]) > 5 * max(steps["sac"], steps["td3"])
+
+
+def test_overrides_apply_in_order_defaults_preset_cli():
+    config = resolve_config("sac", "none", preset="smoke", hyperparameters={"batch_size": 32})
+    assert config.hyperparameters["learning_starts"] == 100  # from the preset
+    assert config.hyperparameters["batch_size"] == 32  # from the command line
+    assert resolve_config("ars", "none", train_steps=99, episode_steps=7).train_steps == 99
+
+
+def test_unknown_names_and_keys_are_clear_errors():
+    with pytest.raises(PluginError, match="unknown backbone 'dqn'; valid backbones are ars, .*ppo"):
+        resolve_config("dqn", "none")
+    with pytest.raises(PluginError, match="unknown encoder 'index'; valid encoders are .*indexing"):
+        resolve_config("ars", "index")
+    with pytest.raises(LancarError, match="unknown preset 'fast'; valid presets are smoke, quick, paper"):
+        resolve_config("ars", "none", preset="fast")
+    with pytest.raises(LancarError, match="unknown hyper-parameter 'n_deltas'; valid ones are .*n_delta"):
+        resolve_config("ars", "none", hyperparameters={"n_deltas": 8})
+    with pytest.raises(LancarError, match="n_top must be a number"):
+        merge_hyperparameters({"n_top": 8}, {"n_top": "eight"}, "--hp")
