@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from collections.abc import Iterator
 
 import gymnasium as gym
@@ -23,3 +25,20 @@ def make_env() -> Iterator:
     yield factory
     for env in made:
         env.close()
+
+
+def run_cli(*args: str, stdin: str | None = None, timeout: float = 900) -> subprocess.CompletedProcess:
+    """Run the real ``lancar-bench`` command line in a subprocess, as a user would."""
+    return subprocess.run(
+        [sys.executable, "-m", "lancar_bench.cli", *args],
+        capture_output=True,
+        text=True,
+        input=stdin,
+        timeout=timeout,
+    )
+
+
+@pytest.fixture(scope="session")
+def cli():
+    """The :func:`run_cli` helper, for end-to-end tests."""
+    return run_cli

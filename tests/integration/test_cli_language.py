@@ -1,22 +1,10 @@
 """End-to-end: ``lancar-bench translate``, ``describe`` and ``scenarios`` as a user runs them."""
 
 import json
-import subprocess
-import sys
 
 
-def lancar_bench(*args, stdin=None):
-    return subprocess.run(
-        [sys.executable, "-m", "lancar_bench.cli", *args],
-        capture_output=True,
-        text=True,
-        input=stdin,
-        timeout=120,
-    )
-
-
-def test_translate_json_has_exactly_the_contract_keys():
-    result = lancar_bench("translate", "very low friction and very high damping", "--json")
+def test_translate_json_has_exactly_the_contract_keys(cli):
+    result = cli("translate", "very low friction and very high damping", "--json")
     assert result.returncode == 0, result.stderr
     (line,) = result.stdout.strip().splitlines()
     record = json.loads(line)
@@ -33,11 +21,11 @@ def test_translate_json_has_exactly_the_contract_keys():
     assert record["embedding"][5] == 1.0 and record["embedding"][24] == 1.0
 
 
-def test_translate_reads_one_sentence_per_line_from_stdin_and_answers_one_line_each():
+def test_translate_reads_one_sentence_per_line_from_stdin_and_answers_one_line_each(cli):
     sentences = (
         "an icy road\nHello, how are you?\n\nThe spot is walking on the beach near the sea under the sun.\n"
     )
-    result = lancar_bench("translate", "-", "--json", stdin=sentences)
+    result = cli("translate", "-", "--json", stdin=sentences)
     assert result.returncode == 0, result.stderr
     records = [json.loads(line) for line in result.stdout.strip().splitlines()]
     assert [r["text"] for r in records] == [
@@ -50,20 +38,20 @@ def test_translate_reads_one_sentence_per_line_from_stdin_and_answers_one_line_e
     assert records[2]["levels"]["stiffness"] == "very low"
 
 
-def test_translate_table_output_shows_levels_and_why():
-    result = lancar_bench("translate", "a frozen lake")
+def test_translate_table_output_shows_levels_and_why(cli):
+    result = cli("translate", "a frozen lake")
     assert result.returncode == 0
     assert (
         "lateral_friction" in result.stdout and "very low" in result.stdout and "frozen lake" in result.stdout
     )
 
 
-def test_translate_nothing_about_the_ground_prints_a_notice():
-    result = lancar_bench("translate", "Hello, how are you?")
+def test_translate_nothing_about_the_ground_prints_a_notice(cli):
+    result = cli("translate", "Hello, how are you?")
     assert result.returncode == 0 and "notice" in result.stdout and "unknown" in result.stdout
 
 
-def test_translate_bad_input_is_one_line_exit_2():
+def test_translate_bad_input_is_one_line_exit_2(cli):
     for args, expected in [
         (
             ("translate", "ice", "--translator", "gpt"),
@@ -72,38 +60,38 @@ def test_translate_bad_input_is_one_line_exit_2():
         (("translate", "ice", "--model", "x"), "apply to the llm translator"),
         (("translate", "-"), "no sentence to translate"),
     ]:
-        result = lancar_bench(*args, stdin="")
+        result = cli(*args, stdin="")
         assert result.returncode == 2, (args, result)
         lines = result.stderr.strip().splitlines()
         assert len(lines) == 1 and expected in lines[0], (args, result.stderr)
 
 
-def test_oracle_translator_knows_the_packs_sentences():
+def test_oracle_translator_knows_the_packs_sentences(cli):
     text = "The spot is walking on the beach near the sea under the sun."
-    record = json.loads(lancar_bench("translate", text, "-t", "oracle", "--json").stdout)
+    record = json.loads(cli("translate", text, "-t", "oracle", "--json").stdout)
     assert record["levels"]["rolling_friction"] == "very high"
-    result = lancar_bench("translate", "a sentence from no pack", "-t", "oracle")
+    result = cli("translate", "a sentence from no pack", "-t", "oracle")
     assert result.returncode == 2 and "only knows the sentences" in result.stderr
 
 
-def test_describe_given_levels_sampled_terrains_and_pack_toml():
-    result = lancar_bench("describe", "--level", "lateral_friction=very low", "--level", "damping=very high")
+def test_describe_given_levels_sampled_terrains_and_pack_toml(cli):
+    result = cli("describe", "--level", "lateral_friction=very low", "--level", "damping=very high")
     assert result.returncode == 0 and "very low" in result.stdout and "very high damping" in result.stdout
-    result = lancar_bench("describe", "--terrain", "lateral_friction=0.05")
+    result = cli("describe", "--terrain", "lateral_friction=0.05")
     assert result.returncode == 0 and "very low" in result.stdout
-    sampled = lancar_bench("describe", "--sample", "3", "--seed", "5")
+    sampled = cli("describe", "--sample", "3", "--seed", "5")
     assert sampled.returncode == 0 and len(sampled.stdout.strip().splitlines()) >= 3
-    toml = lancar_bench("describe", "--sample", "8", "--seed", "2024", "--toml")
+    toml = cli("describe", "--sample", "8", "--seed", "2024", "--toml")
     assert toml.returncode == 0 and toml.stdout.count("[[training.terrains]]") == 8
-    assert lancar_bench("describe", "--level", "damping=wet").returncode == 2
+    assert cli("describe", "--level", "damping=wet").returncode == 2
 
 
-def test_scenarios_lists_and_shows_the_paper_pack():
-    listing = lancar_bench("scenarios")
+def test_scenarios_lists_and_shows_the_paper_pack(cli):
+    listing = cli("scenarios")
     assert listing.returncode == 0 and "lancar-paper" in listing.stdout
-    shown = lancar_bench("scenarios", "show", "lancar-paper")
+    shown = cli("scenarios", "show", "lancar-paper")
     assert shown.returncode == 0
     for case in "ABCDEFGHIJ":
         assert f"{case} (" in shown.stdout
-    missing = lancar_bench("scenarios", "show", "lancar-papr")
+    missing = cli("scenarios", "show", "lancar-papr")
     assert missing.returncode == 2 and 'Did you mean "lancar-paper"' in missing.stderr

@@ -1,24 +1,11 @@
 """End-to-end: the real ``lancar-bench rollout`` command, run as a user runs it."""
 
-import subprocess
-import sys
-
 from PIL import Image
 
 
-def lancar_bench(*args, cwd=None):
-    return subprocess.run(
-        [sys.executable, "-m", "lancar_bench.cli", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=300,
-    )
-
-
-def test_rollout_writes_a_gif_of_the_walk(tmp_path):
+def test_rollout_writes_a_gif_of_the_walk(tmp_path, cli):
     out = tmp_path / "walk.gif"
-    result = lancar_bench(
+    result = cli(
         "rollout",
         "--terrain",
         "lateral_friction=0.3",
@@ -36,7 +23,7 @@ def test_rollout_writes_a_gif_of_the_walk(tmp_path):
         assert gif.size == (320, 240)
 
 
-def test_bad_terrain_is_one_clear_line_exit_2_and_nothing_written(tmp_path):
+def test_bad_terrain_is_one_clear_line_exit_2_and_nothing_written(tmp_path, cli):
     out = tmp_path / "walk.gif"
     for bad, expected in [
         ("lateral_friction=1.7", "lateral_friction=1.7 is outside its valid range [0, 1]"),
@@ -44,7 +31,7 @@ def test_bad_terrain_is_one_clear_line_exit_2_and_nothing_written(tmp_path):
         ("damping", "is not of the form key=value"),
         ("damping=wet", "'wet' is not a number"),
     ]:
-        result = lancar_bench("rollout", "--terrain", bad, "--out", str(out))
+        result = cli("rollout", "--terrain", bad, "--out", str(out))
         assert result.returncode == 2, (bad, result)
         lines = result.stderr.strip().splitlines()
         assert len(lines) == 1 and expected in lines[0], (bad, result.stderr)
@@ -52,14 +39,14 @@ def test_bad_terrain_is_one_clear_line_exit_2_and_nothing_written(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_bad_robot_steps_and_output_name_exit_2(tmp_path):
-    assert lancar_bench("rollout", "--robot", "spot", "--out", str(tmp_path / "w.gif")).returncode == 2
-    assert lancar_bench("rollout", "--steps", "0", "--out", str(tmp_path / "w.gif")).returncode == 2
-    result = lancar_bench("rollout", "--out", str(tmp_path / "w.png"))
+def test_bad_robot_steps_and_output_name_exit_2(tmp_path, cli):
+    assert cli("rollout", "--robot", "spot", "--out", str(tmp_path / "w.gif")).returncode == 2
+    assert cli("rollout", "--steps", "0", "--out", str(tmp_path / "w.gif")).returncode == 2
+    result = cli("rollout", "--out", str(tmp_path / "w.png"))
     assert result.returncode == 2 and "must end in .gif" in result.stderr
     assert list(tmp_path.iterdir()) == []
 
 
-def test_version():
-    result = lancar_bench("--version")
+def test_version(cli):
+    result = cli("--version")
     assert result.returncode == 0 and result.stdout.startswith("lancar-bench ")

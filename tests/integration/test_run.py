@@ -45,10 +45,6 @@ def command(*args):
     return [sys.executable, "-m", "lancar_bench.cli", *args]
 
 
-def lancar_bench(*args):
-    return subprocess.run(command(*args), capture_output=True, text=True, timeout=900)
-
-
 def numbers(folder):
     frame = pd.read_csv(folder / "episodes.csv")
     keys = ["case", "method", "backbone", "seed", "episode"]
@@ -56,9 +52,9 @@ def numbers(folder):
 
 
 @pytest.fixture(scope="module")
-def small_run(tmp_path_factory):
+def small_run(tmp_path_factory, cli):
     out = tmp_path_factory.mktemp("runs") / "small"
-    result = lancar_bench("run", *SMALL, "--workers", "2", "--out", str(out))
+    result = cli("run", *SMALL, "--workers", "2", "--out", str(out))
     assert result.returncode == 0, result.stderr + result.stdout
     return out, result
 
@@ -84,16 +80,18 @@ def test_run_writes_episodes_tables_summary_figures_and_config(small_run):
 
 
 @pytest.mark.slow
-def test_one_worker_gives_exactly_the_numbers_of_two(small_run, tmp_path):
+def test_one_worker_gives_exactly_the_numbers_of_two(small_run, tmp_path, cli):
     out, _ = small_run
     single = tmp_path / "single"
-    result = lancar_bench("run", *SMALL, "--workers", "1", "--out", str(single))
+    result = cli("run", *SMALL, "--workers", "1", "--out", str(single))
     assert result.returncode == 0, result.stderr
     pd.testing.assert_frame_equal(numbers(single), numbers(out))
 
 
 @pytest.mark.slow
-def test_a_run_killed_with_sigkill_and_resumed_gives_exactly_the_uninterrupted_episodes(small_run, tmp_path):
+def test_a_run_killed_with_sigkill_and_resumed_gives_exactly_the_uninterrupted_episodes(
+    small_run, tmp_path, cli
+):
     out, _ = small_run
     killed = tmp_path / "killed"
     process = subprocess.Popen(
@@ -108,7 +106,7 @@ def test_a_run_killed_with_sigkill_and_resumed_gives_exactly_the_uninterrupted_e
     os.killpg(process.pid, signal.SIGKILL)
     process.wait()
     assert not (killed / "episodes.csv").exists()  # it died mid-run
-    resumed = lancar_bench("run", *SMALL, "--workers", "2", "--out", str(killed), "--resume")
+    resumed = cli("run", *SMALL, "--workers", "2", "--out", str(killed), "--resume")
     assert resumed.returncode == 0, resumed.stderr
     assert "already done" in resumed.stdout
     pd.testing.assert_frame_equal(numbers(killed), numbers(out))
@@ -116,22 +114,22 @@ def test_a_run_killed_with_sigkill_and_resumed_gives_exactly_the_uninterrupted_e
     assert leftovers == []
 
 
-def test_resume_refuses_a_different_configuration_and_names_the_setting(small_run):
+def test_resume_refuses_a_different_configuration_and_names_the_setting(small_run, cli):
     out, _ = small_run
     changed = [*SMALL]
     changed[changed.index("--episodes") + 1] = "3"
-    result = lancar_bench("run", *changed, "--out", str(out), "--resume")
+    result = cli("run", *changed, "--out", str(out), "--resume")
     assert result.returncode == 2
     assert "different configuration" in result.stderr and "episodes: 2 (saved) vs 3 (now)" in result.stderr
 
 
-def test_rerunning_into_a_used_folder_without_resume_is_refused(small_run):
+def test_rerunning_into_a_used_folder_without_resume_is_refused(small_run, cli):
     out, _ = small_run
-    result = lancar_bench("run", *SMALL, "--out", str(out))
+    result = cli("run", *SMALL, "--out", str(out))
     assert result.returncode == 2 and "--resume" in result.stderr
 
 
-def test_unknown_names_exit_2_with_one_line_and_write_nothing(tmp_path):
+def test_unknown_names_exit_2_with_one_line_and_write_nothing(tmp_path, cli):
     out = tmp_path / "never"
     for args, expected in [
         (("--cases", "A,Z"), "unknown case 'Z'"),
@@ -139,33 +137,33 @@ def test_unknown_names_exit_2_with_one_line_and_write_nothing(tmp_path):
         (("--backbones", "ars,dqn"), "unknown backbone 'dqn'; valid backbones are ars"),
         (("--scenario", "moon"), "unknown scenario 'moon'; valid scenarios are lancar-paper"),
     ]:
-        result = lancar_bench("run", *args, "--preset", "smoke", "--out", str(out))
+        result = cli("run", *args, "--preset", "smoke", "--out", str(out))
         assert result.returncode == 2, (args, result.stderr)
         lines = result.stderr.strip().splitlines()
         assert len(lines) == 1 and expected in lines[0], (args, result.stderr)
     assert not out.exists()
 
 
-def test_table_re_renders_a_run(small_run):
+def test_table_re_renders_a_run(small_run, cli):
     out, _ = small_run
     (out / "table.md").unlink()
-    result = lancar_bench("table", str(out))
+    result = cli("table", str(out))
     assert result.returncode == 0, result.stderr
     assert (out / "table.md").is_file()
 
 
-def test_table_from_the_papers_csv_reproduces_its_summary(tmp_path):
+def test_table_from_the_papers_csv_reproduces_its_summary(tmp_path, cli):
     if not PAPER_CSV.is_file():
         pytest.skip("paper table not present")
-    result = lancar_bench("table", "--from-csv", str(PAPER_CSV), "--out", str(tmp_path))
+    result = cli("table", "--from-csv", str(PAPER_CSV), "--out", str(tmp_path))
     assert result.returncode == 0, result.stderr
     summary = (tmp_path / "summary.md").read_text()
     assert "+7.3%" in summary and "+16.0%" in summary and "-7.5%" in summary
     assert (tmp_path / "table.tex").is_file() and (tmp_path / "table.md").is_file()
 
 
-def test_table_from_a_bad_csv_is_one_clear_line(tmp_path):
+def test_table_from_a_bad_csv_is_one_clear_line(tmp_path, cli):
     bad = tmp_path / "bad.csv"
     bad.write_text("method,case\nnone,A\n")
-    result = lancar_bench("table", "--from-csv", str(bad), "--out", str(tmp_path))
+    result = cli("table", "--from-csv", str(bad), "--out", str(tmp_path))
     assert result.returncode == 2 and "missing column 'backbone', 'mean_episodic_reward'" in result.stderr

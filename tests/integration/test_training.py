@@ -2,8 +2,6 @@
 
 import csv
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -60,15 +58,9 @@ def test_an_existing_output_folder_is_never_overwritten(tmp_path):
         train(resolve_config("ars", "none", preset="smoke"), tmp_path / "taken")
 
 
-def lancar_bench(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "lancar_bench.cli", *args], capture_output=True, text=True, timeout=600
-    )
-
-
-def test_cli_train_at_the_smoke_preset(tmp_path):
+def test_cli_train_at_the_smoke_preset(tmp_path, cli):
     out = tmp_path / "agent"
-    result = lancar_bench(
+    result = cli(
         "train",
         "--backbone",
         "ars",
@@ -85,7 +77,7 @@ def test_cli_train_at_the_smoke_preset(tmp_path):
     assert (out / "model.zip").is_file() and "trained ars/oracle" in result.stdout
 
 
-def test_cli_train_bad_names_exit_2_with_one_line_and_write_nothing(tmp_path):
+def test_cli_train_bad_names_exit_2_with_one_line_and_write_nothing(tmp_path, cli):
     out = tmp_path / "agent"
     for args, expected in [
         (("--backbone", "dqn", "--method", "none"), "unknown backbone 'dqn'; valid backbones are ars"),
@@ -96,7 +88,7 @@ def test_cli_train_bad_names_exit_2_with_one_line_and_write_nothing(tmp_path):
             "unknown hyper-parameter 'n_deltas'",
         ),
     ]:
-        result = lancar_bench("train", *args, "--out", str(out))
+        result = cli("train", *args, "--out", str(out))
         assert result.returncode == 2, (args, result.stderr)
         lines = result.stderr.strip().splitlines()
         assert len(lines) == 1 and expected in lines[0], (args, result.stderr)
