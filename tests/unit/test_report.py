@@ -88,7 +88,9 @@ def test_several_seeds_give_a_bootstrap_interval_and_iqm():
     assert row.seeds == 5 and row.mean_episodic_reward == pytest.approx(201.5)
     assert row.ci_low < row.mean_episodic_reward < row.ci_high
     assert [row.ci_low, row.ci_high] == aggregate(pd.DataFrame(rows)).iloc[0][["ci_low", "ci_high"]].tolist()
-    assert "±" in to_markdown(pd.DataFrame(rows))
+    markdown = to_markdown(pd.DataFrame(rows))
+    assert "±" in markdown and "Interquartile mean over seeds" in markdown
+    assert to_latex(pd.DataFrame(rows)).count("\\begin{tabular}") == 2  # the mean table, then the IQM one
 
 
 def test_iqm_ignores_the_tails_and_bootstrap_is_seeded():
