@@ -192,3 +192,25 @@ def test_parsing_accepts_a_fenced_json_answer():
 
 def test_the_prompt_is_stable_so_the_cache_key_is():
     assert build_prompt(TEXT) == build_prompt(TEXT)
+
+
+def test_llm_describer_asks_for_a_low_level_sentence_and_caches_it(tmp_path):
+    """The describer through the same client, against the stand-in server (protocol, not a model)."""
+    from lancar_bench.language.describe import LLMDescriber
+
+    sentence = "This environment has very low friction and very high damping."
+    with StandInChatServer([sentence + "\nExtra chatter."]) as server:
+        client = ChatClient(
+            base_url=server.url, model="stand-in", api_key=SECRET, cache_dir=tmp_path, max_retries=0
+        )
+        describer = LLMDescriber(client)
+        levels = {"lateral_friction": "very low", "damping": "very high"}
+        assert describer.describe(levels) == sentence
+        assert describer.describe(levels) == sentence  # cached: no second request
+    assert len(server.requests) == 1
+    prompt = server.requests[0]["body"]["messages"][-1]["content"]
+    assert (
+        "- lateral_friction (range 0 to 1): very low" in prompt
+        and "- damping (range 0 to 0.5): very high" in prompt
+    )
+    assert "- restitution" not in prompt  # only the given levels are listed
