@@ -15,6 +15,7 @@ import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -156,7 +157,10 @@ def run_matrix(
 
         def submit_evaluations(agent_key: str) -> None:
             for cell in waiting.pop(agent_key, []):
-                futures[pool.submit(eval_task, config, cell, str(out), run_id)] = ("eval", cell)
+                try:
+                    futures[pool.submit(eval_task, config, cell, str(out), run_id)] = ("eval", cell)
+                except BrokenProcessPool as error:  # a worker died: the cell waits for --resume
+                    outcome.failures[cell.key] = f"not evaluated: {error}"
 
         for agent in todo_agents:
             futures[pool.submit(train_task, config, agent, str(out))] = ("train", agent)
