@@ -19,9 +19,9 @@ import tempfile
 from importlib import resources
 from pathlib import Path
 
-from lancar_bench.evaluation import evaluate
-from lancar_bench.registry import load_scenario
-from lancar_bench.training import TrainingEnvFactory, build_backbone, load_agent, resolve_config, train
+from ars_learns import before_and_after  # benchmarks/ is the script's folder, so on sys.path
+
+from lancar_bench.training import resolve_config
 
 
 def scaled_spec(factor: float, folder: Path) -> Path:
@@ -39,33 +39,19 @@ def scaled_spec(factor: float, folder: Path) -> Path:
     return path
 
 
-def mean_reward(act, pack, episodes: int, steps: int, env_options: dict) -> float:
-    """Mean evaluation reward on the pack's training terrains."""
-    results = evaluate(
-        act, pack, "embedding", pack.training, "train", episodes, steps, env_options=env_options
-    )
-    return statistics.mean(r.reward for r in results)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--factors", default="4,2,1")
     parser.add_argument("--train-steps", type=int, default=None)
     parser.add_argument("--episodes", type=int, default=4)
     args = parser.parse_args()
-    pack = load_scenario("lancar-paper")
     with tempfile.TemporaryDirectory() as scratch:
         for factor in (float(f) for f in args.factors.split(",")):
             options = {"robot": str(scaled_spec(factor, Path(scratch)))}
             config = resolve_config("ars", "embedding", train_steps=args.train_steps, env_options=options)
-            initial = build_backbone(config)
-            initial.build(TrainingEnvFactory(config, initial.terrain_selector), 1, config.seed)
-            before = mean_reward(initial.predict, pack, args.episodes, config.episode_steps, options)
-            initial.close()
-            folder = Path(scratch) / f"agent_x{factor:g}"
-            train(config, folder)
-            agent, _ = load_agent(folder)
-            after = mean_reward(agent.predict, pack, args.episodes, config.episode_steps, options)
+            before_results, after_results, _ = before_and_after(config, args.episodes)
+            before = statistics.mean(r.reward for r in before_results)
+            after = statistics.mean(r.reward for r in after_results)
             gain = after - before
             print(f"factor={factor:g} before={before:.1f} after={after:.1f} gain={gain:.1f}", flush=True)
 

@@ -34,6 +34,42 @@ def report(label: str, results) -> float:
     return mean
 
 
+def before_and_after(config, episodes: int):
+    """Evaluate the initial policy, train, evaluate the trained one.
+
+    Returns ``(before results, after results, training seconds)``; both evaluations run on every
+    training terrain of the pack with the same fixed seeds and the config's env options.
+    """
+    pack = load_scenario(config.scenario)
+
+    def on_training_terrains(act):
+        return evaluate(
+            act,
+            pack,
+            config.method,
+            pack.training,
+            "train",
+            episodes,
+            config.episode_steps,
+            encoder_options=config.encoder_options,
+            env_options=config.env_options,
+        )
+
+    initial = build_backbone(config)
+    initial.build(TrainingEnvFactory(config, initial.terrain_selector), 1, config.seed)
+    try:
+        before = on_training_terrains(initial.predict)
+    finally:
+        initial.close()
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        train(config, Path(folder) / "agent")
+        seconds = time.perf_counter() - start
+        trained, _ = load_agent(Path(folder) / "agent")
+        after = on_training_terrains(trained.predict)
+    return before, after, seconds
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--preset", default="quick")
@@ -45,35 +81,11 @@ def main() -> None:
     config = resolve_config(
         "ars", args.method, preset=args.preset, seed=args.seed, train_steps=args.train_steps
     )
-    pack = load_scenario(config.scenario)
-    initial = build_backbone(config)
-    initial.build(TrainingEnvFactory(config, initial.terrain_selector), 1, config.seed)
-    before = report(
-        "before (initial zero policy)",
-        evaluate(
-            initial.predict, pack, config.method, pack.training, "train", args.episodes, config.episode_steps
-        ),
-    )
-    initial.close()
-    with tempfile.TemporaryDirectory() as folder:
-        start = time.perf_counter()
-        train(config, Path(folder) / "agent")
-        seconds = time.perf_counter() - start
-        rate = config.train_steps / seconds
-        print(f"trained {config.train_steps} steps in {seconds:.0f} s ({rate:.0f} steps/s)")
-        trained, _ = load_agent(Path(folder) / "agent")
-        after = report(
-            "after (trained)",
-            evaluate(
-                trained.predict,
-                pack,
-                config.method,
-                pack.training,
-                "train",
-                args.episodes,
-                config.episode_steps,
-            ),
-        )
+    before_results, after_results, seconds = before_and_after(config, args.episodes)
+    before = report("before (initial zero policy)", before_results)
+    rate = config.train_steps / seconds
+    print(f"trained {config.train_steps} steps in {seconds:.0f} s ({rate:.0f} steps/s)")
+    after = report("after (trained)", after_results)
     print(
         f"preset={config.preset} method={config.method} "
         f"before={before:.1f} after={after:.1f} gain={after - before:.1f}"

@@ -461,10 +461,8 @@ def run(
             config, out, workers, resume=resume, run_id=f"{scenario}__{stamp}", on_progress=on_progress
         )
     if outcome.evaluated or outcome.skipped:
-        render_run(out)
-        from lancar_bench.store import RunStore
-
-        print_paper_table(RunStore(out).episodes(), f"{scenario} ({preset})")
+        _, episodes = render_run(out)
+        print_paper_table(episodes, f"{scenario} ({preset})")
     console.print(
         f"{len(outcome.trained)} agents trained, {len(outcome.evaluated)} cells evaluated, "
         f"{outcome.skipped} already done, in {outcome.seconds:.0f} s -> {out}"
@@ -496,10 +494,8 @@ def table(
     if (run_dir is None) == (from_csv is None):
         raise LancarError("give a RUN_DIR or --from-csv FILE (one of them)")
     if run_dir is not None:
-        written = render_run(run_dir)
-        from lancar_bench.store import RunStore
-
-        print_paper_table(RunStore(run_dir).episodes(), str(run_dir))
+        written, episodes = render_run(run_dir)
+        print_paper_table(episodes, str(run_dir))
     else:
         written = render_from_csv(from_csv, out or Path("."))
         print_paper_table(pd.read_csv(from_csv), str(from_csv))

@@ -39,9 +39,9 @@ class EpisodeResult:
 
 
 def run_episode(
-    env: gym.Env, act: Callable[[np.ndarray], np.ndarray], seed: int, terrain_id: str
+    env: gym.Env, act: Callable[[np.ndarray], np.ndarray], seed: int, terrain_id: str, episode: int = 0
 ) -> EpisodeResult:
-    """One episode of ``act`` on ``terrain_id`` from reset ``seed``."""
+    """Episode number ``episode``: ``act`` on ``terrain_id`` from reset ``seed``."""
     obs, info = env.reset(seed=seed, options={"terrain_id": terrain_id})
     total, steps = 0.0, 0
     while True:
@@ -52,7 +52,7 @@ def run_episode(
             break
     return EpisodeResult(
         terrain_id=terrain_id,
-        episode=-1,
+        episode=episode,
         seed=seed,
         reward=total,
         distance=float(info["distance"]),
@@ -75,23 +75,14 @@ def evaluate(
     env_options: Mapping[str, Any] | None = None,
 ) -> list[EpisodeResult]:
     """``episodes`` episodes on each of ``terrains``, the policy seeing ``method``'s context."""
-    import lancar_bench
-    from lancar_bench.encoders.wrapper import ContextObservationWrapper
-    from lancar_bench.registry import load_encoder
+    from lancar_bench.encoders.wrapper import make_context_env
 
-    encoder = load_encoder(method, pack, **dict(encoder_options or {}))
-    env = ContextObservationWrapper(
-        gym.make(lancar_bench.ENV_ID, max_episode_steps=episode_steps, **dict(env_options or {})),
-        encoder,
-        terrains,
-        phase,
-    )
+    env = make_context_env(pack, method, terrains, phase, episode_steps, encoder_options, env_options)
     results = []
     try:
         for terrain in terrains:
             for episode, seed in enumerate(evaluation_seeds(episodes, seed_base)):
-                result = run_episode(env, act, seed, terrain.id)
-                results.append(EpisodeResult(**{**result.as_dict(), "episode": episode}))
+                results.append(run_episode(env, act, seed, terrain.id, episode))
     finally:
         env.close()
     return results

@@ -114,7 +114,7 @@ def resolve_run_config(
 ) -> RunConfig:
     """Validate every name against the registry and the scenario; fill the defaults."""
     from lancar_bench.registry import load_scenario, resolve
-    from lancar_bench.training import PRESETS
+    from lancar_bench.training import check_preset
 
     pack = load_scenario(scenario)
     chosen_cases = split_names(cases) or [case.id for case in pack.cases]
@@ -127,15 +127,14 @@ def resolve_run_config(
     for name in chosen_backbones:
         resolve("backbones", name)
     resolve("translators", translator)
-    if preset not in PRESETS:
-        raise LancarError(f"unknown preset {preset!r}; valid presets are {', '.join(PRESETS)}")
+    table = check_preset(preset)
     for label, values in (("case", chosen_cases), ("method", chosen_methods), ("backbone", chosen_backbones)):
         duplicates = sorted({v for v in values if values.count(v) > 1})
         if duplicates:
             raise LancarError(f"{label} {', '.join(duplicates)} given more than once")
     if seeds < 1 or episodes < 1:
         raise LancarError(f"--seeds and --episodes must be at least 1, got {seeds} and {episodes}")
-    limit = int(episode_steps) if episode_steps else int(PRESETS[preset]["episode_steps"])
+    limit = int(episode_steps) if episode_steps else int(table["episode_steps"])
     steps = {b: int(train_steps) for b in chosen_backbones} if train_steps else {}
     return RunConfig(
         scenario=scenario,

@@ -25,14 +25,14 @@ def write_tables(frame: pd.DataFrame, out_dir: Path) -> list[Path]:
     return [out_dir / name for name in outputs]
 
 
-def render_run(root: Path) -> list[Path]:
-    """Re-render everything of a run folder from its cells and agents."""
+def render_run(root: Path) -> tuple[list[Path], pd.DataFrame]:
+    """Re-render everything of a run folder from its cells and agents; return the files and episodes."""
     store = RunStore(Path(root))
     store.read_record()
     episodes = store.write_episodes()
     written = [store.root / "episodes.csv", *write_tables(episodes, store.root)]
     written += plot_training_curves(load_curves(store.agents), store.root)
-    return written
+    return written, episodes
 
 
 def render_from_csv(path: Path, out_dir: Path) -> list[Path]:

@@ -231,13 +231,14 @@ def to_markdown(frame: pd.DataFrame, scale: float = 1e3, statistic: str = "mean"
 
 def to_latex(frame: pd.DataFrame, scale: float = 1e3) -> str:
     r"""Table III as a booktabs ``tabular``, ready to ``\input`` (with seeds, an IQM table follows)."""
-    text = _latex(frame, scale, "mean")
-    if _table_rows(frame, scale)[2]:
-        text += "\n" + _latex(frame, scale, "iqm")
+    text, multi_seed = _latex(frame, scale, "mean")
+    if multi_seed:
+        text += "\n" + _latex(frame, scale, "iqm")[0]
     return text
 
 
-def _latex(frame: pd.DataFrame, scale: float, statistic: str) -> str:
+def _latex(frame: pd.DataFrame, scale: float, statistic: str) -> tuple[str, bool]:
+    """One booktabs table of ``statistic``, and whether the results have several seeds."""
     groups, rows, multi_seed = _table_rows(frame, scale, statistic)
     cases = [c for _, members in groups for c in members]
     lines = [
@@ -269,7 +270,7 @@ def _latex(frame: pd.DataFrame, scale: float, statistic: str) -> str:
     caption = f"% {label} episodic reward ($\\times 10^{int(np.log10(scale))}$); best per column in bold."
     if multi_seed and statistic == "mean":
         caption += " Mean $\\pm$ half-width of the 95\\% bootstrap CI over seeds."
-    return "\n".join(lines) + "\n" + caption + "\n"
+    return "\n".join(lines) + "\n" + caption + "\n", multi_seed
 
 
 def comparisons(frame: pd.DataFrame) -> pd.DataFrame:

@@ -53,9 +53,11 @@ class TrainingConfig:
         return asdict(self)
 
 
-def preset_names() -> list[str]:
-    """The preset names, in file order."""
-    return list(PRESETS)
+def check_preset(name: str) -> dict[str, Any]:
+    """The preset table ``name``; an unknown name lists the valid ones."""
+    if name not in PRESETS:
+        raise LancarError(f"unknown preset {name!r}; valid presets are {', '.join(PRESETS)}")
+    return PRESETS[name]
 
 
 def resolve_config(
@@ -75,18 +77,17 @@ def resolve_config(
     from lancar_bench.backbones.base import merge_hyperparameters
     from lancar_bench.registry import load_plugin, load_scenario, resolve
 
-    if preset not in PRESETS:
-        raise LancarError(f"unknown preset {preset!r}; valid presets are {', '.join(PRESETS)}")
+    table = check_preset(preset)
     resolve("encoders", method)
     backbone_class = load_plugin("backbones", backbone)
     load_scenario(scenario)
-    budget = PRESETS[preset].get(backbone, {})
+    budget = table.get(backbone, {})
     hp = merge_hyperparameters(
         backbone_class.default_hyperparameters(), budget.get("hyperparameters", {}), f"preset {preset}"
     )
     hp = merge_hyperparameters(hp, hyperparameters or {}, "--hp")
     steps = int(train_steps if train_steps is not None else budget.get("train_steps", 0))
-    limit = int(episode_steps if episode_steps is not None else PRESETS[preset]["episode_steps"])
+    limit = int(episode_steps if episode_steps is not None else table["episode_steps"])
     workers = int(n_envs if n_envs is not None else budget.get("n_envs", 1))
     for name, value in (("train steps", steps), ("episode steps", limit), ("n_envs", workers)):
         if value < 1:
@@ -124,14 +125,20 @@ class TrainingEnvFactory:
         def build() -> gym.Env:
             from stable_baselines3.common.monitor import Monitor
 
-            import lancar_bench
-            from lancar_bench.encoders.wrapper import ContextObservationWrapper
-            from lancar_bench.registry import load_encoder, load_scenario
+            from lancar_bench.encoders.wrapper import make_context_env
+            from lancar_bench.registry import load_scenario
 
             pack = load_scenario(self.scenario)
-            encoder = load_encoder(self.method, pack, **self.encoder_options)
-            env = gym.make(lancar_bench.ENV_ID, max_episode_steps=self.episode_steps, **self.env_options)
-            env = ContextObservationWrapper(env, encoder, pack.training, self.phase, selector=self.selector)
+            env = make_context_env(
+                pack,
+                self.method,
+                pack.training,
+                self.phase,
+                self.episode_steps,
+                self.encoder_options,
+                self.env_options,
+                self.selector,
+            )
             return Monitor(env)
 
         return build

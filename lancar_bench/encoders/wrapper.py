@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -11,7 +11,7 @@ from gymnasium import spaces
 
 from lancar_bench.encoders.base import PHASES, ContextEncoder, Phase
 from lancar_bench.errors import LancarError
-from lancar_bench.scenarios import ScenarioTerrain
+from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
 
 SELECTORS = ("random", "cycle")
 
@@ -98,3 +98,22 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
 
     def _augment(self, obs: np.ndarray) -> np.ndarray:
         return np.concatenate([obs, self._context]).astype(np.float32)
+
+
+def make_context_env(
+    pack: ScenarioPack,
+    method: str,
+    terrains: Sequence[ScenarioTerrain],
+    phase: Phase,
+    episode_steps: int,
+    encoder_options: Mapping[str, Any] | None = None,
+    env_options: Mapping[str, Any] | None = None,
+    selector: str = "random",
+) -> ContextObservationWrapper:
+    """``lancar_bench/Quadruped-v0`` limited to ``episode_steps``, wrapped with ``method``'s context."""
+    import lancar_bench
+    from lancar_bench.registry import load_encoder
+
+    encoder = load_encoder(method, pack, **dict(encoder_options or {}))
+    env = gym.make(lancar_bench.ENV_ID, max_episode_steps=episode_steps, **dict(env_options or {}))
+    return ContextObservationWrapper(env, encoder, terrains, phase, selector=selector)

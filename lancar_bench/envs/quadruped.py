@@ -58,8 +58,8 @@ class QuadrupedEnv(gym.Env):
     (x, y, z) foot-position residuals in leg order FR, FL, RR, RL (× ``residual_scale`` m).
     The scales are in the robot spec (``lancar_bench/envs/robots/a1.toml``). Actions pass a
     first-order low-pass filter, ``a_t = α·action + (1 − α)·a_{t−1}`` with ``α = action_filter``
-    (0.2: a 40 ms time constant, about 4 Hz): unfiltered, 2 mm of white noise on the foot targets
-    shakes the trotting body by ±0.15 rad, and no policy that perturbs its actions (ARS) could learn.
+    (0.2: a 40 ms time constant, about 4 Hz): unfiltered, white action noise of σ = 0.3 takes the
+    open-loop trot's 500-step return from 98 to −744 (106 filtered; ``benchmarks/action_noise.py``).
 
     ## Observation space
     ``Box((16,))``: roll, pitch (rad, ±π); body angular velocity (3, rad/s, body frame,
