@@ -226,6 +226,34 @@ def describe(
     console.print(engine.describe(parse_terrain_assignments(terrain or []), seed=seed), highlight=False)
 
 
+@app.command("list")
+@reports_errors
+def list_plugins(
+    as_json: Annotated[bool, typer.Option("--json", help="One JSON object: groups, then errors.")] = False,
+) -> None:
+    """List installed plugins: backbones, encoders, translators and scenario packs."""
+    import json
+    from dataclasses import asdict
+
+    from lancar_bench.registry import KIND_SINGULAR, inventory
+
+    listed, faults = inventory()
+    if as_json:
+        document: dict[str, Any] = {kind: [asdict(p) for p in plugins] for kind, plugins in listed.items()}
+        document["errors"] = [asdict(fault) for fault in faults]
+        typer.echo(json.dumps(document, indent=2))
+        return
+    for kind, plugins in listed.items():
+        table = Table(title=kind, title_justify="left")
+        for column in ("name", "distribution", "version", "description"):
+            table.add_column(column)
+        for plugin in plugins:
+            table.add_row(plugin.name, plugin.distribution, plugin.version, plugin.description)
+        console.print(table)
+    for fault in faults:
+        errors.print(f"[red]broken {KIND_SINGULAR[fault.kind]} {fault.name!r} ({fault.distribution}):[/red] {fault.message}")
+
+
 scenarios_app = typer.Typer(help="Scenario packs: list them, or show one's cases.", no_args_is_help=False)
 app.add_typer(scenarios_app, name="scenarios")
 

@@ -143,3 +143,57 @@ def load_all_scenarios() -> list[Any]:
         except LancarError:
             continue
     return packs
+
+
+@dataclass(frozen=True)
+class PluginListing:
+    """One plugin as ``lancar-bench list`` shows it."""
+
+    name: str
+    distribution: str
+    version: str
+    description: str
+
+
+@dataclass(frozen=True)
+class PluginFault:
+    """A plugin that cannot be used: it fails to import, or its name is claimed twice."""
+
+    kind: str
+    name: str
+    distribution: str
+    message: str
+
+
+def one_line_description(obj: Any) -> str:
+    """A plugin's ``description`` attribute, else the first line of its docstring."""
+    text = getattr(obj, "description", None)
+    if not isinstance(text, str) or not text.strip():
+        text = getattr(obj, "__doc__", None) or ""
+    lines = [line.strip() for line in text.strip().splitlines()]
+    return lines[0] if lines else ""
+
+
+def inventory() -> tuple[dict[str, list[PluginListing]], list[PluginFault]]:
+    """Every installed plugin by kind, imported to read its description; faults kept apart.
+
+    A plugin that fails to import, and both claimants of a duplicated name, go to the faults; the
+    others are listed.
+    """
+    listed: dict[str, list[PluginListing]] = {kind: [] for kind in GROUPS}
+    faults: list[PluginFault] = []
+    for kind in GROUPS:
+        plugins = find_plugins(kind)
+        for name in sorted({p.name for p in plugins}):
+            claimants = [p for p in plugins if p.name == name]
+            try:
+                info = resolve(kind, name)
+                obj = load_plugin(kind, name)
+            except PluginError as error:
+                distributions = " and ".join(p.distribution for p in claimants)
+                faults.append(PluginFault(kind, name, distributions, str(error)))
+                continue
+            listed[kind].append(
+                PluginListing(name, info.distribution, info.version, one_line_description(obj))
+            )
+    return listed, faults

@@ -182,7 +182,10 @@ def clamp_level(value: float) -> int:
 
 
 class LexiconTranslator(Translator):
-    """The embedded default translator. See the module docstring for how it reads a sentence."""
+    """Offline rule-based translator: property words, degree words and scene vocabulary (lexicon.toml).
+
+    The default translator; the module docstring says how it reads a sentence.
+    """
 
     name = "lexicon"
 
