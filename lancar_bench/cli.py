@@ -305,7 +305,10 @@ def scenarios_show(name: Annotated[str, typer.Argument(help="Pack name, e.g. lan
         ]
         table.add_row(f"{case.id} ({case.level})\n{case.name}", case.description, "\n".join(lines))
     console.print(table)
-    console.print(f"{len(pack.training)} training terrains, sampled with seed {pack.training_seed}")
+    borrowed = f" (those of {pack.training_from})" if pack.training_from else ""
+    console.print(
+        f"{len(pack.training)} training terrains{borrowed}, sampled with seed {pack.training_seed}"
+    )
 
 
 def parse_hyperparameters(items: list[str] | None) -> dict[str, Any]:

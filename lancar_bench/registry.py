@@ -131,7 +131,24 @@ def load_scenario(name: str) -> Any:
         raise PluginError(f'scenario "{name}" failed to build: {type(error).__name__}: {error}') from error
     if pack.name != name:
         raise PluginError(f"scenario entry point {name!r} returned a pack named {pack.name!r}")
+    if pack.training_from is not None:
+        pack = _borrow_training(pack)
     return pack
+
+
+def _borrow_training(pack: Any) -> Any:
+    """``pack`` with the training terrains of the pack its ``[training] from`` names."""
+    from dataclasses import replace
+
+    if pack.training_from == pack.name:
+        raise PluginError(f"scenario {pack.name!r} borrows its training terrains from itself")
+    lender = load_scenario(pack.training_from)
+    if lender.training_from is not None:
+        raise PluginError(
+            f"scenario {pack.name!r} borrows training terrains from {lender.name!r}, which borrows "
+            f"them from {lender.training_from!r}; name the pack that defines them"
+        )
+    return replace(pack, training=lender.training, training_seed=lender.training_seed)
 
 
 def load_all_scenarios() -> list[Any]:

@@ -12,6 +12,10 @@ A pack is a TOML file (the paper's is ``scenarios/lancar-paper.toml``)::
     description = "This environment has ..."
     terrain = { restitution = 0.1, lateral_friction = 0.4, ... }   # all five properties
 
+    # or, to evaluate new cases on agents trained on another pack's terrains:
+    # [training]
+    # from = "lancar-paper"
+
     [[cases]]
     id = "A"
     level = "low"                 # "low" (property words) or "high" (a scene)
@@ -83,6 +87,8 @@ class ScenarioPack:
     cases: tuple[ScenarioTerrain, ...]
     training_seed: int | None = None
     source: str = "<data>"
+    training_from: str | None = None
+    """The pack whose training terrains this one borrows (``[training] from = "..."``)."""
 
     def case(self, case_id: str) -> ScenarioTerrain:
         """The evaluation case ``case_id``; an unknown id names the valid ones."""
@@ -115,6 +121,12 @@ def parse_pack(data: Mapping[str, Any], source: str = "<data>") -> ScenarioPack:
     """Validate a pack's table; every error names the source, the entry and the field."""
     name = _required(data, "name", source, "pack")
     training_table = data.get("training", {})
+    training_from = training_table.get("from")
+    if training_from is not None and (not isinstance(training_from, str) or "terrains" in training_table):
+        raise ScenarioError(
+            f"{source}: training.from must be the name of another pack, and then training.terrains "
+            "must be left out"
+        )
     training = tuple(
         _terrain_entry(entry, source, f"training terrain #{i}", index=i, default_level="low")
         for i, entry in enumerate(_list(training_table.get("terrains", []), source, "training.terrains"))
@@ -139,6 +151,7 @@ def parse_pack(data: Mapping[str, Any], source: str = "<data>") -> ScenarioPack:
         cases=cases,
         training_seed=int(seed) if seed is not None else None,
         source=source,
+        training_from=training_from,
     )
 
 

@@ -93,3 +93,32 @@ def test_missing_property_and_bad_level_and_informs_are_named():
     table["cases"][1]["informs"] = ["friction"]
     with pytest.raises(ScenarioError, match="case 'B': field 'informs' names unknown 'friction'"):
         parse_pack(table, source="p")
+
+
+def borrowing_pack(lender: str, name: str = "borrower"):
+    table = paper_table()
+    table["name"] = name
+    table["training"] = {"from": lender}
+    return parse_pack(table, source="borrower.toml")
+
+
+def test_a_pack_can_borrow_another_packs_training_terrains():
+    from lancar_bench.registry import _borrow_training
+
+    pack = _borrow_training(borrowing_pack("lancar-paper"))
+    paper = load_scenario("lancar-paper")
+    assert pack.training == paper.training and pack.training_seed == paper.training_seed
+    assert pack.training_from == "lancar-paper"
+
+
+def test_borrowing_from_an_unknown_pack_or_from_itself_or_with_terrains_is_refused():
+    from lancar_bench.registry import PluginError, _borrow_training
+
+    with pytest.raises(PluginError, match="unknown scenario 'lancar-papr'.*Did you mean \"lancar-paper\""):
+        _borrow_training(borrowing_pack("lancar-papr"))
+    with pytest.raises(PluginError, match="'borrower' borrows its training terrains from itself"):
+        _borrow_training(borrowing_pack("borrower"))
+    table = paper_table()
+    table["training"]["from"] = "lancar-paper"
+    with pytest.raises(ScenarioError, match="training.terrains must be left out"):
+        parse_pack(table, source="both.toml")
