@@ -2,9 +2,11 @@
 
 Usage::
 
-    python benchmarks/ars_learns.py [--preset quick] [--method embedding] [--seed 0] [--episodes 4]
+    python benchmarks/ars_learns.py [--backbone ars] [--preset quick] [--method embedding] [--seed 0]
+                                    [--episodes 4]
 
-The initial ARS policy is the zero linear policy, i.e. the open-loop trot. Both policies are
+The initial ARS policy (and CEM's, ``--backbone cem`` from plugins/lancar-bench-cem) is the zero
+linear policy, i.e. the open-loop trot. Both policies are
 evaluated deterministically on every training terrain of ``lancar-paper`` with the same fixed
 evaluation seeds and the preset's episode length. The last line reads
 ``before=<mean> after=<mean> gain=<after - before>``.
@@ -72,6 +74,7 @@ def before_and_after(config, episodes: int):
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--backbone", default="ars")
     parser.add_argument("--preset", default="quick")
     parser.add_argument("--method", default="embedding")
     parser.add_argument("--seed", type=int, default=0)
@@ -79,7 +82,7 @@ def main() -> None:
     parser.add_argument("--train-steps", type=int, default=None)
     args = parser.parse_args()
     config = resolve_config(
-        "ars", args.method, preset=args.preset, seed=args.seed, train_steps=args.train_steps
+        args.backbone, args.method, preset=args.preset, seed=args.seed, train_steps=args.train_steps
     )
     before_results, after_results, seconds = before_and_after(config, args.episodes)
     before = report("before (initial zero policy)", before_results)
@@ -87,7 +90,7 @@ def main() -> None:
     print(f"trained {config.train_steps} steps in {seconds:.0f} s ({rate:.0f} steps/s)")
     after = report("after (trained)", after_results)
     print(
-        f"preset={config.preset} method={config.method} "
+        f"backbone={config.backbone} preset={config.preset} method={config.method} "
         f"before={before:.1f} after={after:.1f} gain={after - before:.1f}"
     )
 

@@ -81,7 +81,12 @@ def resolve_config(
     resolve("encoders", method)
     backbone_class = load_plugin("backbones", backbone)
     load_scenario(scenario)
-    budget = table.get(backbone, {})
+    budget = table.get(backbone) or backbone_class.preset_budget(preset)
+    if not budget and train_steps is None:
+        raise LancarError(
+            f"preset {preset!r} sets no budget for backbone {backbone!r}; give --train-steps, or add "
+            f"[{preset}.{backbone}] to presets.toml or [presets.{preset}] to the backbone's TOML"
+        )
     hp = merge_hyperparameters(
         backbone_class.default_hyperparameters(), budget.get("hyperparameters", {}), f"preset {preset}"
     )

@@ -32,10 +32,21 @@ class TrainingProgress:
 ProgressCallback = Callable[[TrainingProgress], None]
 
 
-def default_hyperparameters(name: str) -> dict[str, Any]:
-    """The data table ``lancar_bench/backbones/<name>.toml`` of a built-in backbone."""
-    entry = resources.files("lancar_bench.backbones") / f"{name}.toml"
+PRESETS_KEY = "presets"
+"""The table of a backbone's TOML that holds its own budgets per preset (plugins use it)."""
+
+
+def backbone_table(package: str, name: str) -> dict[str, Any]:
+    """The data file ``<name>.toml`` shipped in ``package`` (hyper-parameters, maybe ``[presets]``)."""
+    entry = resources.files(package) / f"{name}.toml"
     return tomllib.loads(entry.read_text())
+
+
+def default_hyperparameters(name: str, package: str = "lancar_bench.backbones") -> dict[str, Any]:
+    """The hyper-parameters of ``<package>/<name>.toml``, without its ``[presets]`` table."""
+    table = backbone_table(package, name)
+    table.pop(PRESETS_KEY, None)
+    return table
 
 
 def merge_hyperparameters(
@@ -70,6 +81,8 @@ class Backbone(ABC):
     """
 
     name: ClassVar[str] = "backbone"
+    data_package: ClassVar[str] = "lancar_bench.backbones"
+    """The package holding ``<name>.toml``; a plugin names its own."""
 
     def __init__(self, hyperparameters: Mapping[str, Any] | None = None) -> None:
         self.hyperparameters = merge_hyperparameters(
@@ -79,7 +92,16 @@ class Backbone(ABC):
     @classmethod
     def default_hyperparameters(cls) -> dict[str, Any]:
         """This backbone's hyper-parameter table (data, overridable)."""
-        return default_hyperparameters(cls.name)
+        return default_hyperparameters(cls.name, cls.data_package)
+
+    @classmethod
+    def preset_budget(cls, preset: str) -> dict[str, Any]:
+        """This backbone's own budget for ``preset`` (``[presets.<preset>]`` of its TOML), or {}.
+
+        ``presets.toml`` of the core wins where it names the backbone; a plugin backbone brings its
+        budgets here (``train_steps``, ``n_envs``, ``hyperparameters``).
+        """
+        return dict(backbone_table(cls.data_package, cls.name).get(PRESETS_KEY, {}).get(preset, {}))
 
     @property
     def terrain_selector(self) -> str:

@@ -1,0 +1,1 @@
+"""A cross-entropy-method backbone for lancar-bench, registered as ``cem``."""

@@ -1,0 +1,1 @@
+"""A sentence-embedding translator for lancar-bench, registered as ``minilm``."""
