@@ -251,7 +251,8 @@ def list_plugins(
             table.add_row(plugin.name, plugin.distribution, plugin.version, plugin.description)
         console.print(table)
     for fault in faults:
-        errors.print(f"[red]broken {KIND_SINGULAR[fault.kind]} {fault.name!r} ({fault.distribution}):[/red] {fault.message}")
+        kind = KIND_SINGULAR[fault.kind]
+        errors.print(f"[red]broken {kind} {fault.name!r} ({fault.distribution}):[/red] {fault.message}")
 
 
 scenarios_app = typer.Typer(help="Scenario packs: list them, or show one's cases.", no_args_is_help=False)
@@ -306,9 +307,7 @@ def scenarios_show(name: Annotated[str, typer.Argument(help="Pack name, e.g. lan
         table.add_row(f"{case.id} ({case.level})\n{case.name}", case.description, "\n".join(lines))
     console.print(table)
     borrowed = f" (those of {pack.training_from})" if pack.training_from else ""
-    console.print(
-        f"{len(pack.training)} training terrains{borrowed}, sampled with seed {pack.training_seed}"
-    )
+    console.print(f"{len(pack.training)} training terrains{borrowed}, sampled with seed {pack.training_seed}")
 
 
 def parse_hyperparameters(items: list[str] | None) -> dict[str, Any]:
@@ -441,6 +440,16 @@ def run(
     episode_steps: Annotated[
         int | None, typer.Option("--episode-steps", min=1, help="Override the preset.")
     ] = None,
+    executor: Annotated[
+        str, typer.Option("--executor", help="Where tasks run: local (worker processes) or ray.")
+    ] = "local",
+    ray_address: Annotated[
+        str | None,
+        typer.Option("--ray-address", help="ray: a running cluster (default: start a local instance)."),
+    ] = None,
+    retries: Annotated[
+        int, typer.Option("--retries", min=0, help="Retries of a task whose worker died.")
+    ] = 2,
 ) -> None:
     """Run the case × method × backbone (× seed) matrix and write results, tables and figures."""
     import os
@@ -448,6 +457,7 @@ def run(
 
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
+    from lancar_bench.executors import make_executor
     from lancar_bench.matrix import eval_cells, resolve_run_config, train_cells
     from lancar_bench.render import render_run
     from lancar_bench.runner import run_matrix
@@ -464,6 +474,7 @@ def run(
         train_steps=train_steps,
         episode_steps=episode_steps,
     )
+    make_executor(executor, 1, Path("."), ray_address)  # bad names fail before anything is printed
     if resume and out is None:
         raise LancarError("--resume needs the --out of the run to continue")
     stamp = clock.strftime("%Y%m%d-%H%M%S")
@@ -473,7 +484,7 @@ def run(
     console.print(
         f"{scenario}: {len(config.cases)} cases × {len(config.methods)} methods × {len(config.backbones)} "
         f"backbones × {len(config.seeds)} seeds = {n_agents} agents, {n_cells} evaluation cells of "
-        f"{episodes} episodes; preset {preset}, {workers} workers -> {out}"
+        f"{episodes} episodes; preset {preset}, {workers} workers ({executor}) -> {out}"
     )
     columns = (
         TextColumn("[bold]{task.description}"),
@@ -489,7 +500,15 @@ def run(
             progress.update(task, completed=done, total=total, cell=f"{event} {cell}".strip())
 
         outcome = run_matrix(
-            config, out, workers, resume=resume, run_id=f"{scenario}__{stamp}", on_progress=on_progress
+            config,
+            out,
+            workers,
+            resume=resume,
+            run_id=f"{scenario}__{stamp}",
+            on_progress=on_progress,
+            executor=executor,
+            ray_address=ray_address,
+            retries=retries,
         )
     if outcome.evaluated or outcome.skipped:
         _, episodes = render_run(out)
@@ -498,6 +517,8 @@ def run(
         f"{len(outcome.trained)} agents trained, {len(outcome.evaluated)} cells evaluated, "
         f"{outcome.skipped} already done, in {outcome.seconds:.0f} s -> {out}"
     )
+    for key, attempts in sorted(outcome.retried.items()):
+        errors.print(f"[yellow]retried:[/yellow] {key}: its worker died {attempts} time(s)", highlight=False)
     if outcome.failures:
         for key, error in sorted(outcome.failures.items()):
             errors.print(f"[red]failed:[/red] {key}: {error}", highlight=False, soft_wrap=True)

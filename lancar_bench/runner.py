@@ -1,39 +1,28 @@
 """Executing the matrix: train each agent, evaluate it on every case, commit each cell.
 
-The local executor runs cells in a pool of worker processes. Each cell depends only on its own
-seeds, so the numbers are the same for any number of workers. Workers die with the parent
-process (``PR_SET_PDEATHSIG`` on Linux), so a killed run leaves no orphan still writing.
+Tasks run on an executor (``local`` worker processes or ``ray``, :mod:`lancar_bench.executors`)
+and return what they made: a trained agent's files, or an evaluated cell's episodes. Only this
+process writes the run folder, each piece under a temporary name and then renamed, so neither a
+dead worker nor a killed run can leave half a result, and workers need no shared filesystem. Each
+cell depends only on its own seeds, so the numbers are the same on any executor and any number of
+workers. A task whose worker dies is retried up to ``retries`` times; a task that raises is not
+(its error would repeat).
 """
 
 from __future__ import annotations
 
-import ctypes
-import multiprocessing
-import os
-import signal
-import sys
+import tempfile
 import time
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from lancar_bench.executors import Executor, Finished, Task, make_executor
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell, eval_cells, train_cells
-from lancar_bench.store import RunStore, run_record
+from lancar_bench.store import RunStore, read_folder, run_record, write_folder
 
-PR_SET_PDEATHSIG = 1
-
-
-def _die_with_parent() -> None:
-    """Pool initializer: on Linux, have the kernel kill this worker when the parent dies."""
-    if sys.platform.startswith("linux"):
-        try:
-            ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
-        except OSError:
-            pass
-    os.environ.setdefault("LANCAR_BENCH_TORCH_THREADS", "1")
+DEFAULT_RETRIES = 2
 
 
 def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
@@ -54,23 +43,33 @@ def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
     )
 
 
-def train_task(config: RunConfig, cell: TrainCell, root: str) -> str:
-    """Worker: train one agent into the run folder."""
+def train_task(config: RunConfig, cell: TrainCell) -> dict[str, bytes]:
+    """Worker: train one agent; return its folder's files."""
     from lancar_bench.training import train
 
-    store = RunStore(Path(root))
-    train(training_config_for(config, cell), store.agent_dir(cell))
-    return cell.key
+    with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
+        folder = train(training_config_for(config, cell), Path(scratch) / cell.key)
+        return read_folder(folder)
 
 
-def eval_task(config: RunConfig, cell: EvalCell, root: str, run_id: str) -> str:
-    """Worker: evaluate one agent on one case and commit the cell."""
-    from lancar_bench.evaluation import evaluate
-    from lancar_bench.registry import load_scenario
+def eval_task(
+    config: RunConfig, cell: EvalCell, run_id: str, agent_files: dict[str, bytes]
+) -> list[dict[str, Any]]:
+    """Worker: evaluate one agent (given as its files) on one case; return the cell's episodes."""
     from lancar_bench.training import load_agent
 
-    store = RunStore(Path(root))
-    agent, training = load_agent(store.agent_dir(cell.agent))
+    with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
+        agent, training = load_agent(write_folder(Path(scratch) / cell.agent.key, agent_files))
+        return evaluate_cell(config, cell, run_id, agent, training)
+
+
+def evaluate_cell(
+    config: RunConfig, cell: EvalCell, run_id: str, agent: Any, training: Any
+) -> list[dict[str, Any]]:
+    """The episodes of one agent on one case, as rows of ``episodes.csv``."""
+    from lancar_bench.evaluation import evaluate
+    from lancar_bench.registry import load_scenario
+
     pack = load_scenario(config.scenario)
     case = pack.case(cell.case)
     results = evaluate(
@@ -107,8 +106,7 @@ def eval_task(config: RunConfig, cell: EvalCell, root: str, run_id: str) -> str:
         for prop, level in result.context.items():
             row[f"level_{prop}"] = level or ""
         rows.append(row)
-    store.commit_cell(cell, rows)
-    return cell.key
+    return rows
 
 
 @dataclass
@@ -119,6 +117,7 @@ class RunOutcome:
     evaluated: list[str] = field(default_factory=list)
     skipped: int = 0
     failures: dict[str, str] = field(default_factory=dict)
+    retried: dict[str, int] = field(default_factory=dict)
     seconds: float = 0.0
 
 
@@ -132,59 +131,103 @@ def run_matrix(
     resume: bool = False,
     run_id: str | None = None,
     on_progress: ProgressHook | None = None,
+    executor: str = "local",
+    ray_address: str | None = None,
+    retries: int = DEFAULT_RETRIES,
 ) -> RunOutcome:
     """Run (or resume) the matrix into ``out``; failed cells are reported, not raised."""
     store = RunStore(out)
     run_id = run_id or Path(out).name
     if resume and (Path(out) / "config.json").is_file():
         run_id = store.read_record().get("run_id", run_id)
+    chosen = make_executor(executor, workers, Path(out), ray_address)  # checks the names first
     store.prepare(config, resume, run_record(config, workers, run_id))
-    agents = train_cells(config)
-    cells = eval_cells(config)
-    outcome = RunOutcome()
-    todo_agents = [a for a in agents if not store.agent_done(a)]
-    todo_cells = [c for c in cells if not store.cell_done(c)]
-    outcome.skipped = (len(agents) - len(todo_agents)) + (len(cells) - len(todo_cells))
-    total, done = len(todo_agents) + len(todo_cells), 0
-    notify = on_progress or (lambda *args: None)
-    start = time.perf_counter()
-    waiting: dict[str, list[EvalCell]] = {}
-    for cell in todo_cells:
-        waiting.setdefault(cell.agent.key, []).append(cell)
-    context = multiprocessing.get_context("forkserver")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_die_with_parent) as pool:
-        futures: dict[Future, tuple[str, Any]] = {}
+    with chosen:
+        return MatrixRun(config, store, run_id, chosen, retries, on_progress).run()
 
-        def submit_evaluations(agent_key: str) -> None:
-            for cell in waiting.pop(agent_key, []):
-                try:
-                    futures[pool.submit(eval_task, config, cell, str(out), run_id)] = ("eval", cell)
-                except BrokenProcessPool as error:  # a worker died: the cell waits for --resume
-                    outcome.failures[cell.key] = f"not evaluated: {error}"
 
+class MatrixRun:
+    """One pass over the matrix on one executor: schedule, retry dead workers, commit results."""
+
+    def __init__(
+        self,
+        config: RunConfig,
+        store: RunStore,
+        run_id: str,
+        executor: Executor,
+        retries: int,
+        on_progress: ProgressHook | None,
+    ) -> None:
+        self.config, self.store, self.run_id = config, store, run_id
+        self.executor, self.retries = executor, max(0, int(retries))
+        self.notify = on_progress or (lambda *args: None)
+        self.outcome = RunOutcome()
+        self.attempts: dict[str, int] = {}
+        self.cells: dict[str, TrainCell | EvalCell] = {}
+        self.waiting: dict[str, list[EvalCell]] = {}
+        self.total = self.done = 0
+
+    def run(self) -> RunOutcome:
+        """Train what is missing, evaluate what is missing, until nothing is pending."""
+        start = time.perf_counter()
+        agents = train_cells(self.config)
+        cells = eval_cells(self.config)
+        todo_agents = [a for a in agents if not self.store.agent_done(a)]
+        todo_cells = [c for c in cells if not self.store.cell_done(c)]
+        self.outcome.skipped = (len(agents) - len(todo_agents)) + (len(cells) - len(todo_cells))
+        self.total = len(todo_agents) + len(todo_cells)
+        for cell in todo_cells:
+            self.waiting.setdefault(cell.agent.key, []).append(cell)
         for agent in todo_agents:
-            futures[pool.submit(train_task, config, agent, str(out))] = ("train", agent)
+            self.submit(Task(f"train:{agent.key}", train_task, (self.config, agent)), agent)
         for agent in agents:
-            if store.agent_done(agent):
-                submit_evaluations(agent.key)
-        notify("start", done, total, "")
-        while futures:
-            finished, _ = wait(futures, return_when=FIRST_COMPLETED)
-            for future in finished:
-                kind, cell = futures.pop(future)
-                done += 1
-                error = future.exception()
-                if error is not None:
-                    outcome.failures[cell.key] = f"{type(error).__name__}: {error}"
-                    if kind == "train":
-                        for orphan in waiting.pop(cell.key, []):
-                            outcome.failures[orphan.key] = f"not evaluated: agent {cell.key} failed to train"
-                            done += 1
-                elif kind == "train":
-                    outcome.trained.append(cell.key)
-                    submit_evaluations(cell.key)
-                else:
-                    outcome.evaluated.append(cell.key)
-                notify(kind, done, total, cell.key)
-    outcome.seconds = time.perf_counter() - start
-    return outcome
+            if self.store.agent_done(agent) and agent.key in self.waiting:
+                self.submit_evaluations(agent, read_folder(self.store.agent_dir(agent)))
+        self.notify("start", self.done, self.total, "")
+        while self.executor.pending:
+            for finished in self.executor.wait():
+                self.collect(finished)
+        self.outcome.seconds = time.perf_counter() - start
+        return self.outcome
+
+    def submit(self, task: Task, cell: TrainCell | EvalCell) -> None:
+        """Send ``task`` to the executor, counting its attempts."""
+        self.cells[task.key] = cell
+        self.attempts[task.key] = self.attempts.get(task.key, 0) + 1
+        self.executor.submit(task)
+
+    def submit_evaluations(self, agent: TrainCell, files: dict[str, bytes]) -> None:
+        """Evaluate a trained agent on every case still missing."""
+        cells = self.waiting.pop(agent.key, [])
+        if not cells:
+            return
+        shared = self.executor.share(files)
+        for cell in cells:
+            self.submit(Task(f"eval:{cell.key}", eval_task, (self.config, cell, self.run_id, shared)), cell)
+
+    def collect(self, finished: Finished) -> None:
+        """Commit a result, retry a dead worker's task, or record a failure."""
+        task, cell = finished.task, self.cells[finished.task.key]
+        kind = task.key.split(":", 1)[0]
+        if finished.worker_died and self.attempts[task.key] <= self.retries:
+            self.outcome.retried[cell.key] = self.attempts[task.key]
+            self.notify("retry", self.done, self.total, f"{cell.key} ({finished.error})")
+            self.submit(task, cell)
+            return
+        self.done += 1
+        if not finished.ok:
+            tries = self.attempts[task.key]
+            suffix = f" (after {tries} attempts)" if tries > 1 else ""
+            self.outcome.failures[cell.key] = f"{finished.error}{suffix}"
+            if isinstance(cell, TrainCell):
+                for orphan in self.waiting.pop(cell.key, []):
+                    self.outcome.failures[orphan.key] = f"not evaluated: agent {cell.key} failed to train"
+                    self.done += 1
+        elif isinstance(cell, TrainCell):
+            self.store.commit_agent(cell, finished.value)
+            self.outcome.trained.append(cell.key)
+            self.submit_evaluations(cell, finished.value)
+        else:
+            self.store.commit_cell(cell, finished.value)
+            self.outcome.evaluated.append(cell.key)
+        self.notify(kind, self.done, self.total, cell.key)

@@ -85,6 +85,29 @@ def write_text_atomic(path: Path, text: str) -> None:
         raise
 
 
+def read_folder(folder: Path) -> dict[str, bytes]:
+    """Every file under ``folder`` by relative POSIX path (an agent, to send to a worker)."""
+    folder = Path(folder)
+    return {
+        path.relative_to(folder).as_posix(): path.read_bytes()
+        for path in sorted(folder.rglob("*"))
+        if path.is_file()
+    }
+
+
+def write_folder(folder: Path, files: dict[str, bytes]) -> Path:
+    """Recreate what :func:`read_folder` read, into the new folder ``folder``; return it."""
+    folder = Path(folder)
+    for name, data in files.items():
+        target = folder / name
+        if folder.resolve() not in target.resolve().parents:
+            raise LancarError(f"refusing to write {name!r} outside {folder}")
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(data)
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
 class RunStore:
     """The folder of one run."""
 
@@ -147,6 +170,20 @@ class RunStore:
     def agent_done(self, cell: TrainCell) -> bool:
         """Whether the agent finished training (its folder only appears complete)."""
         return (self.agent_dir(cell) / "config.json").is_file()
+
+    def commit_agent(self, cell: TrainCell, files: dict[str, bytes]) -> None:
+        """Write one trained agent's folder atomically (a temporary folder, then a rename)."""
+        final = self.agent_dir(cell)
+        partial = final.with_name(f".{final.name}.partial-{os.getpid()}")
+        shutil.rmtree(partial, ignore_errors=True)
+        try:
+            write_folder(partial, files)
+            for path in (partial, *partial.rglob("*")):
+                os.chmod(path, 0o755 if path.is_dir() else 0o644)
+            os.replace(partial, final)
+        except BaseException:
+            shutil.rmtree(partial, ignore_errors=True)
+            raise
 
     def cell_path(self, cell: EvalCell) -> Path:
         """CSV of one evaluation cell."""

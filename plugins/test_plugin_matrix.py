@@ -27,7 +27,9 @@ def test_list_shows_every_example_plugin_with_its_distribution():
     result = lancar_bench("list", "--json")
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)
-    found = {(kind, p["name"]): p["distribution"] for kind in document if kind != "errors" for p in document[kind]}
+    found = {
+        (kind, p["name"]): p["distribution"] for kind in document if kind != "errors" for p in document[kind]
+    }
     assert found[("backbones", "cem")] == "lancar-bench-cem"
     assert found[("translators", "minilm")] == "lancar-bench-minilm"
     assert found[("scenarios", "ood-terrains")] == "lancar-bench-terrains"

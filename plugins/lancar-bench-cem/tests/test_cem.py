@@ -4,10 +4,10 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium import spaces
+from lancar_bench_cem.backbone import CEMBackbone
 
 from lancar_bench.registry import find_plugins, load_plugin
 from lancar_bench.training import load_agent, resolve_config, train
-from lancar_bench_cem.backbone import CEMBackbone
 
 
 class TargetEnv(gym.Env):

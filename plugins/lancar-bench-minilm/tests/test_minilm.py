@@ -3,11 +3,11 @@
 import os
 
 import pytest
+from lancar_bench_minilm.examples import load_examples
+from lancar_bench_minilm.translator import clauses, sentence_model
 
 from lancar_bench.errors import LancarError
 from lancar_bench.registry import find_plugins, load_scenario, load_translator
-from lancar_bench_minilm.examples import load_examples
-from lancar_bench_minilm.translator import clauses, sentence_model
 
 
 @pytest.fixture(scope="module")

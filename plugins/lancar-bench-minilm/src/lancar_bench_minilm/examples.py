@@ -30,16 +30,24 @@ def load_examples(text: str | None = None) -> list[Example]:
     _check_levels(degrees, "degrees")
     for prop, table in data["properties"].items():
         if prop not in PROPERTY_NAMES:
-            raise LancarError(f"examples.toml: unknown property {prop!r}; valid ones are {', '.join(PROPERTY_NAMES)}")
+            raise LancarError(
+                f"examples.toml: unknown property {prop!r}; valid ones are {', '.join(PROPERTY_NAMES)}"
+            )
         _check_levels(table["phrases"], f"properties.{prop}.phrases")
         for level, words in degrees.items():
-            examples += [Example(f"{word} {noun}", {prop: level}, "property") for word in words for noun in table["nouns"]]
+            examples += [
+                Example(f"{word} {noun}", {prop: level}, "property")
+                for word in words
+                for noun in table["nouns"]
+            ]
         for level, phrases in table["phrases"].items():
             examples += [Example(phrase, {prop: level}, "property") for phrase in phrases]
     for scene in data["scenes"]:
         _check_levels({level: [] for level in scene["levels"].values()}, f"scene {scene['text']!r}")
         if set(scene["levels"]) != set(PROPERTY_NAMES):
-            raise LancarError(f"examples.toml: scene {scene['text']!r} must give all of {', '.join(PROPERTY_NAMES)}")
+            raise LancarError(
+                f"examples.toml: scene {scene['text']!r} must give all of {', '.join(PROPERTY_NAMES)}"
+            )
         examples.append(Example(scene["text"], dict(scene["levels"]), "scene"))
     return examples
 
@@ -47,4 +55,6 @@ def load_examples(text: str | None = None) -> list[Example]:
 def _check_levels(table: dict, where: str) -> None:
     unknown = [level for level in table if level not in LEVELS]
     if unknown:
-        raise LancarError(f"examples.toml: {where}: unknown level {unknown[0]!r}; valid levels are {', '.join(LEVELS)}")
+        raise LancarError(
+            f"examples.toml: {where}: unknown level {unknown[0]!r}; valid levels are {', '.join(LEVELS)}"
+        )

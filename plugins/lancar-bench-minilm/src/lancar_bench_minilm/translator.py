@@ -123,7 +123,9 @@ class MiniLMTranslator(Translator):
         nearest = sorted(labelled, key=lambda i: -row[i])[: self.k]
         weights: dict[str, float] = defaultdict(float)
         for i in nearest:
-            weights[self.examples[i].levels[prop]] += float(np.exp((row[i] - row[nearest[0]]) / self.temperature))
+            weights[self.examples[i].levels[prop]] += float(
+                np.exp((row[i] - row[nearest[0]]) / self.temperature)
+            )
         level = max(LEVELS, key=lambda lv: weights.get(lv, 0.0))
         top = self.examples[nearest[0]]
         return level, f'"{clause}" is nearest to "{top.text}" ({row[nearest[0]]:.2f})'

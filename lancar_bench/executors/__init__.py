@@ -1,0 +1,27 @@
+"""Where the matrix's tasks run: ``local`` (a process per task, the default) or ``ray``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from lancar_bench.errors import LancarError
+from lancar_bench.executors.base import Executor, Finished, Task
+
+EXECUTORS = ("local", "ray")
+
+__all__ = ["EXECUTORS", "Executor", "Finished", "Task", "make_executor"]
+
+
+def make_executor(name: str, workers: int, run_folder: Path, ray_address: str | None = None) -> Executor:
+    """The executor ``name`` for ``workers`` parallel tasks; bad names name the valid ones."""
+    if name not in EXECUTORS:
+        raise LancarError(f"unknown executor {name!r}; valid executors are {', '.join(EXECUTORS)}")
+    if ray_address is not None and name != "ray":
+        raise LancarError(f"--ray-address {ray_address!r} needs --executor ray (got --executor {name})")
+    if name == "local":
+        from lancar_bench.executors.local import LocalExecutor
+
+        return LocalExecutor(workers)
+    from lancar_bench.executors.ray_executor import RayExecutor
+
+    return RayExecutor(workers, run_folder, address=ray_address)

@@ -1,0 +1,125 @@
+"""The local executor: each task in its own worker process, at most ``workers`` at a time.
+
+A process per task (forked from a forkserver that has imported lancar-bench, SB3 and PyBullet
+once) costs little next to a cell, and it makes faults exact: a task whose process dies without
+answering is known to be the one that died, so it alone is retried. Workers die with the parent
+(``PR_SET_PDEATHSIG`` on Linux), so a killed run leaves no orphan.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import multiprocessing
+import os
+import signal
+import sys
+import traceback
+from collections import deque
+from multiprocessing.connection import Connection, wait
+from typing import Any
+
+from lancar_bench.executors.base import Executor, Finished, Task
+
+PR_SET_PDEATHSIG = 1
+PRELOAD = ["lancar_bench.runner", "lancar_bench.training", "lancar_bench.evaluation"]
+
+
+def die_with_parent() -> None:
+    """On Linux, have the kernel kill this process when its parent dies."""
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+        except OSError:
+            pass
+
+
+def _worker(connection: Connection, function: Any, args: tuple[Any, ...]) -> None:
+    die_with_parent()
+    os.environ.setdefault("LANCAR_BENCH_TORCH_THREADS", "1")
+    try:
+        answer = ("ok", function(*args))
+    except BaseException as error:  # noqa: BLE001 - everything is reported to the parent
+        traceback.print_exc()
+        answer = ("error", f"{type(error).__name__}: {error}")
+    connection.send(answer)
+    connection.close()
+
+
+def exit_description(code: int | None) -> str:
+    """``killed by SIGKILL`` or ``exit code 3``."""
+    if code is not None and code < 0:
+        try:
+            return f"killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"killed by signal {-code}"
+    return f"exit code {code}"
+
+
+class LocalExecutor(Executor):
+    """Worker processes on this machine (the default)."""
+
+    name = "local"
+
+    def __init__(self, workers: int) -> None:
+        self.workers = max(1, int(workers))
+        self.context = multiprocessing.get_context("forkserver")
+        self.context.set_forkserver_preload(PRELOAD)
+        self.queue: deque[Task] = deque()
+        self.running: dict[Connection, tuple[Task, Any]] = {}
+
+    @property
+    def pending(self) -> int:
+        """Tasks queued or running."""
+        return len(self.queue) + len(self.running)
+
+    def submit(self, task: Task) -> None:
+        """Queue ``task``; it starts when a worker is free."""
+        self.queue.append(task)
+
+    def _launch(self) -> None:
+        while self.queue and len(self.running) < self.workers:
+            task = self.queue.popleft()
+            receiver, sender = self.context.Pipe(duplex=False)
+            process = self.context.Process(
+                target=_worker, args=(sender, task.function, task.args), name=f"lancar-bench {task.key}"
+            )
+            process.start()
+            sender.close()
+            self.running[receiver] = (task, process)
+
+    def wait(self) -> list[Finished]:
+        """Start what fits, then block until some task answers or its process ends."""
+        self._launch()
+        if not self.running:
+            return []
+        ready = wait(list(self.running))
+        finished = []
+        for receiver in ready:
+            task, process = self.running.pop(receiver)
+            try:
+                status, payload = receiver.recv()
+            except (EOFError, OSError):
+                process.join()
+                finished.append(
+                    Finished(
+                        task, error=f"worker died ({exit_description(process.exitcode)})", worker_died=True
+                    )
+                )
+                continue
+            finally:
+                receiver.close()
+            process.join()
+            if status == "ok":
+                finished.append(Finished(task, value=payload))
+            else:
+                finished.append(Finished(task, error=payload))
+        return finished
+
+    def stop(self) -> None:
+        """Kill the workers still running."""
+        for receiver, (_, process) in list(self.running.items()):
+            process.kill()
+            process.join()
+            receiver.close()
+        self.running.clear()
+        self.queue.clear()

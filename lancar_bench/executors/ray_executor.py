@@ -1,0 +1,212 @@
+"""The Ray executor: each task a Ray task with its resource request, on a cluster or a local instance.
+
+With ``address``, it joins that cluster (``ray start --head`` on the head node). Without, it starts
+a local instance for the run and stops it at the end, kept to loopback and to the run's folder:
+
+- node IP 127.0.0.1 and ``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``. Ray 2.61 turns a node IP of
+  127.0.0.1 into "the reachable address" by connecting a UDP socket to a public DNS server
+  (8.8.8.8); in single-machine mode it keeps loopback instead;
+- no dashboard, usage statistics off, and ``HOME`` pointed at a folder holding a
+  ``ray_bootstrap_config.yaml`` of a local provider: Ray's usage module otherwise probes cloud
+  metadata services (169.254.169.254, metadata.google.internal) even with statistics off. It
+  also keeps Ray's authentication token out of the user's home;
+- session files under ``<run>/.tmp/ray`` (Ray's temp-dir option; a short symlink in the system
+  temp folder points there, because Ray's socket paths must stay under 108 bytes). Ray's logs
+  are kept in ``<run>/logs/ray/`` afterwards; the rest of the session is deleted.
+
+Workers that die are reported as such (``worker_died``) and retried by the runner; Ray's own
+retries are off so that one policy holds for both executors.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import shutil
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from lancar_bench.errors import LancarError
+from lancar_bench.executors.base import Executor, Finished, Task
+
+LOOPBACK = "127.0.0.1"
+SOCKET_PATH_BUDGET = 40  # characters left for the temp dir before Ray's session/socket suffix
+LOCAL_ENVIRONMENT = {
+    "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0",
+    "RAY_USAGE_STATS_ENABLED": "0",
+    "RAY_DISABLE_IMPORT_WARNING": "1",
+}
+BOOTSTRAP_CONFIG = "provider:\n  type: local\n"
+
+
+def _call(function: Any, *args: Any) -> Any:
+    """The Ray task body: one torch thread per task, as in the local executor."""
+    os.environ.setdefault("LANCAR_BENCH_TORCH_THREADS", "1")
+    return function(*args)
+
+
+MISSING_RAY = '--executor ray needs Ray: pip install "lancar-bench[ray]"'
+
+
+def check_ray_installed() -> None:
+    """Fail with the extra to install when Ray is missing (without importing it)."""
+    if importlib.util.find_spec("ray") is None:
+        raise LancarError(MISSING_RAY)
+
+
+def import_ray() -> Any:
+    """The ray module (after :func:`check_ray_installed`)."""
+    check_ray_installed()
+    import ray
+
+    return ray
+
+
+class RayExecutor(Executor):
+    """Ray tasks of one CPU each, on the cluster at ``address`` or on a local instance."""
+
+    name = "ray"
+
+    def __init__(self, workers: int, run_folder: Path, address: str | None = None) -> None:
+        self.workers = max(1, int(workers))
+        self.run_folder = Path(run_folder).resolve()
+        self.address = address
+        self.refs: dict[Any, Task] = {}
+        self.ray: Any = None
+        check_ray_installed()  # a missing extra fails before the run folder is touched
+        self._saved_environment: dict[str, str | None] = {}
+        self._link: Path | None = None
+        self._saved_cluster_flag: bool | None = None
+
+    @property
+    def temp_folder(self) -> Path:
+        """Where a local instance keeps its session files."""
+        return self.run_folder / ".tmp" / "ray"
+
+    # ------------------------------------------------------------------ lifecycle
+    def start(self) -> None:
+        """Join the cluster, or start the local instance."""
+        if self.address is None:
+            self._set_environment(self._local_environment())
+        self.ray = import_ray()
+        if self.address is None:
+            # Ray reads RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER when first imported; it may have been
+            # imported before the environment was set, so the driver's copy is set too.
+            from ray._private import ray_constants
+
+            self._saved_cluster_flag = ray_constants.ENABLE_RAY_CLUSTER
+            ray_constants.ENABLE_RAY_CLUSTER = False
+        remote = self.ray.remote(_call)
+        self._remote = remote.options(num_cpus=1, max_retries=0)
+        if self.address is not None:
+            try:
+                self.ray.init(address=self.address, log_to_driver=False, configure_logging=False)
+            except Exception as error:  # Ray raises ConnectionError, ValueError, RuntimeError ...
+                raise LancarError(f"cannot connect to the Ray cluster at {self.address!r}: {error}") from None
+            return
+        self.ray.init(
+            num_cpus=self.workers,
+            _node_ip_address=LOOPBACK,
+            include_dashboard=False,
+            _temp_dir=str(self._short_temp_dir()),
+            log_to_driver=False,
+            configure_logging=False,
+        )
+
+    def _local_environment(self) -> dict[str, str]:
+        home = self.run_folder / ".tmp" / "home"
+        home.mkdir(parents=True, exist_ok=True)
+        (home / "ray_bootstrap_config.yaml").write_text(BOOTSTRAP_CONFIG)
+        real_home = Path.home()
+        caches = {  # caches stay where they were, not in the temporary home
+            "LANCAR_BENCH_CACHE": os.environ.get("LANCAR_BENCH_CACHE")
+            or str(real_home / ".cache" / "lancar-bench"),
+            "XDG_CACHE_HOME": os.environ.get("XDG_CACHE_HOME") or str(real_home / ".cache"),
+        }
+        return {**LOCAL_ENVIRONMENT, **caches, "HOME": str(home)}
+
+    def _short_temp_dir(self) -> Path:
+        self.temp_folder.mkdir(parents=True, exist_ok=True)
+        if len(str(self.temp_folder)) <= SOCKET_PATH_BUDGET:
+            return self.temp_folder
+        link = Path(tempfile.mkdtemp(prefix="lb-ray-"))
+        link.rmdir()
+        link.symlink_to(self.temp_folder, target_is_directory=True)
+        self._link = link
+        return link
+
+    def _set_environment(self, values: dict[str, str]) -> None:
+        for key, value in values.items():
+            self._saved_environment[key] = os.environ.get(key)
+            os.environ[key] = value
+
+    def stop(self) -> None:
+        """Disconnect (and stop a local instance); keep its logs in ``<run>/logs/ray``."""
+        if self.ray is not None and self.ray.is_initialized():
+            self.ray.shutdown()
+        self.refs.clear()
+        for key, value in self._saved_environment.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+        self._saved_environment.clear()
+        if self._saved_cluster_flag is not None:
+            from ray._private import ray_constants
+
+            ray_constants.ENABLE_RAY_CLUSTER = self._saved_cluster_flag
+            self._saved_cluster_flag = None
+        if self._link is not None:
+            self._link.unlink(missing_ok=True)
+            self._link = None
+        if self.address is None and self.temp_folder.is_dir():
+            self._keep_logs()
+            shutil.rmtree(self.run_folder / ".tmp", ignore_errors=True)
+
+    def _keep_logs(self) -> None:
+        for session in sorted(self.temp_folder.glob("session_2*")):
+            logs = session / "logs"
+            if logs.is_dir():
+                target = self.run_folder / "logs" / "ray" / session.name
+                shutil.copytree(logs, target, dirs_exist_ok=True, ignore=shutil.ignore_patterns("*.sock"))
+
+    # ------------------------------------------------------------------ tasks
+    def share(self, value: Any) -> Any:
+        """Put ``value`` in the object store once; tasks receive it resolved."""
+        return self.ray.put(value)
+
+    @property
+    def pending(self) -> int:
+        """Tasks submitted and not yet collected."""
+        return len(self.refs)
+
+    def submit(self, task: Task) -> None:
+        """Submit ``task`` as a Ray task asking for one CPU."""
+        self.refs[self._remote.remote(task.function, *task.args)] = task
+
+    def wait(self) -> list[Finished]:
+        """Block until at least one task has ended."""
+        if not self.refs:
+            return []
+        ready, _ = self.ray.wait(list(self.refs), num_returns=1)
+        exceptions = self.ray.exceptions
+        died = (
+            exceptions.WorkerCrashedError,
+            exceptions.NodeDiedError,
+            exceptions.LocalRayletDiedError,
+            exceptions.OutOfMemoryError,
+        )
+        finished = []
+        for ref in ready:
+            task = self.refs.pop(ref)
+            try:
+                finished.append(Finished(task, value=self.ray.get(ref)))
+            except died as error:
+                finished.append(
+                    Finished(task, error=f"worker died ({type(error).__name__})", worker_died=True)
+                )
+            except exceptions.RayTaskError as error:
+                cause = error.cause if getattr(error, "cause", None) is not None else error
+                finished.append(Finished(task, error=f"{type(cause).__name__}: {cause}"))
+        return finished
