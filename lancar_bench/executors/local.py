@@ -21,7 +21,16 @@ from typing import Any
 from lancar_bench.executors.base import Executor, Finished, Task
 
 PR_SET_PDEATHSIG = 1
-PRELOAD = ["lancar_bench.runner", "lancar_bench.training", "lancar_bench.evaluation"]
+# Imported once by the forkserver, so that each task starts with them loaded (torch alone is ~1 s).
+PRELOAD = [
+    "lancar_bench.runner",
+    "lancar_bench.training",
+    "lancar_bench.evaluation",
+    "lancar_bench.envs.quadruped",
+    "torch",
+    "stable_baselines3",
+    "sb3_contrib",
+]
 
 
 def die_with_parent() -> None:
