@@ -88,6 +88,8 @@ class Backbone(ABC):
         self.hyperparameters = merge_hyperparameters(
             self.default_hyperparameters(), hyperparameters or {}, source=f"backbone {self.name}"
         )
+        self.curve: list[TrainingProgress] = []
+        """The training curve :meth:`learn` records (written as ``training_curve.csv``)."""
 
     @classmethod
     def default_hyperparameters(cls) -> dict[str, Any]:

@@ -146,7 +146,6 @@ class Sb3Backbone(Backbone):
         self.model: Any = None
         self.vec_env: Any = None
         self.normaliser: dict[str, Any] | None = None
-        self.curve: list[TrainingProgress] = []
 
     # ------------------------------------------------------------------ construction
     @classmethod

@@ -38,7 +38,11 @@ class Executor(ABC):
     name: str = "executor"
 
     def __enter__(self) -> Executor:
-        self.start()
+        try:
+            self.start()
+        except BaseException:
+            self.stop()  # a half-started executor releases what it took
+            raise
         return self
 
     def __exit__(self, *exc_info: object) -> None:

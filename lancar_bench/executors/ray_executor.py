@@ -8,8 +8,8 @@ a local instance for the run and stops it at the end, kept to loopback and to th
   (8.8.8.8); in single-machine mode it keeps loopback instead;
 - no dashboard, usage statistics off, and ``HOME`` pointed at a folder holding a
   ``ray_bootstrap_config.yaml`` of a local provider: Ray's usage module otherwise probes cloud
-  metadata services (169.254.169.254, metadata.google.internal) even with statistics off. It
-  also keeps Ray's authentication token out of the user's home;
+  metadata services (169.254.169.254, metadata.google.internal) even with statistics off. The
+  instance's authentication token goes there too, not into the user's home;
 - session files under ``<run>/.tmp/ray`` (Ray's temp-dir option; a short symlink in the system
   temp folder points there, because Ray's socket paths must stay under 108 bytes). Ray's logs
   are kept in ``<run>/logs/ray/`` afterwards; the rest of the session is deleted.
@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import secrets
 import shutil
 import tempfile
 from pathlib import Path
@@ -38,6 +39,9 @@ LOCAL_ENVIRONMENT = {
     "RAY_DISABLE_IMPORT_WARNING": "1",
 }
 BOOTSTRAP_CONFIG = "provider:\n  type: local\n"
+# One token per driver process: Ray's driver reads its token once and keeps it, so a second local
+# instance in the same process must be given the same one.
+INSTANCE_TOKEN = secrets.token_hex(32)
 
 
 def _call(function: Any, *args: Any) -> Any:
@@ -118,6 +122,10 @@ class RayExecutor(Executor):
         home = self.run_folder / ".tmp" / "home"
         home.mkdir(parents=True, exist_ok=True)
         (home / "ray_bootstrap_config.yaml").write_text(BOOTSTRAP_CONFIG)
+        token = home / ".ray" / "auth_token"  # this instance's own token (Ray would print that it made one)
+        token.parent.mkdir(mode=0o700, exist_ok=True)
+        token.write_text(INSTANCE_TOKEN)
+        token.chmod(0o600)
         real_home = Path.home()
         caches = {  # caches stay where they were, not in the temporary home
             "LANCAR_BENCH_CACHE": os.environ.get("LANCAR_BENCH_CACHE")

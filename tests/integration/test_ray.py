@@ -14,7 +14,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-pytest.importorskip("ray")
+if os.environ.get("LANCAR_BENCH_REQUIRE_PLUGINS") != "1":  # CI requires the optional parts
+    pytest.importorskip("ray")
 pytestmark = pytest.mark.slow
 
 MATRIX = [

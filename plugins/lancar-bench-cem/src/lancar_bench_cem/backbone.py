@@ -59,7 +59,6 @@ class CEMBackbone(Backbone):
         self.std: np.ndarray | None = None
         self.stats: RunningStatistics | None = None
         self.obs_dim = self.act_dim = 0
-        self.curve: list[TrainingProgress] = []
 
     # ------------------------------------------------------------------ construction
     def build(self, make_env: EnvFactory, n_envs: int, seed: int) -> None:

@@ -1,0 +1,75 @@
+"""Executors: values, errors and dead workers told apart; bad names refused before any work."""
+
+import os
+import signal
+
+import pytest
+
+from lancar_bench.errors import LancarError
+from lancar_bench.executors import Task, make_executor
+from lancar_bench.executors.local import LocalExecutor, exit_description
+
+
+def double(x):
+    return 2 * x
+
+
+def fail(message):
+    raise ValueError(message)
+
+
+def die():
+    os.kill(os.getpid(), signal.SIGKILL)
+
+
+def drain(executor):
+    finished = {}
+    while executor.pending:
+        for result in executor.wait():
+            finished[result.task.key] = result
+    return finished
+
+
+def test_the_local_executor_returns_values_errors_and_dead_workers_apart():
+    with LocalExecutor(2) as executor:
+        executor.submit(Task("value", double, (21,)))
+        executor.submit(Task("error", fail, ("bad input",)))
+        executor.submit(Task("death", die))
+        executor.submit(Task("after", double, (1,)))  # a death does not take others down
+        finished = drain(executor)
+    assert finished["value"].ok and finished["value"].value == 42
+    assert finished["error"].error == "ValueError: bad input" and not finished["error"].worker_died
+    assert finished["death"].worker_died and finished["death"].error == "worker died (killed by SIGKILL)"
+    assert finished["after"].value == 2
+
+
+def test_the_local_executor_runs_at_most_workers_tasks_at_once():
+    executor = LocalExecutor(2)
+    for i in range(5):
+        executor.submit(Task(f"t{i}", double, (i,)))
+    executor._launch()
+    assert len(executor.running) == 2 and executor.pending == 5
+    assert {r.value for r in drain(executor).values()} == {0, 2, 4, 6, 8}
+    executor.stop()
+
+
+def test_exit_descriptions_name_the_signal():
+    assert exit_description(-9) == "killed by SIGKILL"
+    assert exit_description(3) == "exit code 3"
+
+
+def test_unknown_executor_and_a_ray_address_without_ray_are_refused(tmp_path):
+    with pytest.raises(LancarError, match="unknown executor 'dask'; valid executors are local, ray"):
+        make_executor("dask", 2, tmp_path)
+    with pytest.raises(LancarError, match="--ray-address '10.0.0.1:6379' needs --executor ray"):
+        make_executor("local", 2, tmp_path, ray_address="10.0.0.1:6379")
+    assert not any(tmp_path.iterdir())
+
+
+def test_run_refuses_a_bad_executor_in_one_line_and_writes_nothing(tmp_path, cli):
+    result = cli("run", "--executor", "dask", "--preset", "smoke", "--out", str(tmp_path / "run"))
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == [
+        "error: unknown executor 'dask'; valid executors are local, ray"
+    ]
+    assert not (tmp_path / "run").exists()
