@@ -10,7 +10,7 @@ import sys
 
 import pandas as pd
 import pytest
-from conftest import PACKAGES, REQUIRED, missing
+from plugin_requirements import PACKAGES, REQUIRED, missing
 
 pytestmark = pytest.mark.slow
 if missing(*PACKAGES) and not REQUIRED:

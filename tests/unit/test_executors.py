@@ -73,3 +73,19 @@ def test_run_refuses_a_bad_executor_in_one_line_and_writes_nothing(tmp_path, cli
         "error: unknown executor 'dask'; valid executors are local, ray"
     ]
     assert not (tmp_path / "run").exists()
+
+
+def test_the_ray_executor_without_ray_names_the_extra_to_install(tmp_path, monkeypatch):
+    import importlib.util
+
+    from lancar_bench.executors import ray_executor
+
+    real_find_spec = importlib.util.find_spec
+    monkeypatch.setattr(
+        ray_executor.importlib.util,
+        "find_spec",
+        lambda name, *a: None if name == "ray" else real_find_spec(name, *a),
+    )
+    with pytest.raises(LancarError, match=r'--executor ray needs Ray: pip install "lancar-bench\[ray\]"'):
+        make_executor("ray", 2, tmp_path)
+    assert not any(tmp_path.iterdir())
