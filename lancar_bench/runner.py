@@ -38,7 +38,7 @@ def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
         scenario=config.scenario,
         train_steps=config.train_steps.get(cell.backbone),
         episode_steps=config.episode_steps,
-        n_envs=1,  # the pool already uses every core; nested workers would oversubscribe
+        n_envs=1,  # the executor already uses every core; nested workers would oversubscribe
         encoder_options=options,
     )
 
