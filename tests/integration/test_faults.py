@@ -4,6 +4,7 @@ The dying worker is a stand-in backbone plugin, ``killer`` (tests/integration/st
 SIGKILLs its own process when built; it is found through its entry point, as any plugin is.
 """
 
+import importlib.util
 import os
 import subprocess
 import sys
@@ -36,7 +37,16 @@ def numbers(folder, backbone):
     return frame[[*KEYS, "reward", "distance", "steps"]].reset_index(drop=True)
 
 
-@pytest.mark.parametrize("executor", ["local", "ray"])
+RAY = pytest.param(
+    "ray",
+    marks=pytest.mark.skipif(
+        importlib.util.find_spec("ray") is None and os.environ.get("LANCAR_BENCH_REQUIRE_PLUGINS") != "1",
+        reason='needs pip install "lancar-bench[ray]"',
+    ),
+)
+
+
+@pytest.mark.parametrize("executor", ["local", RAY])
 def test_a_task_whose_worker_dies_once_is_retried_and_gives_the_same_numbers(tmp_path, executor):
     killed = lancar_bench(
         "run", *MATRIX, "--backbones", "killer", "--executor", executor, "--out", str(tmp_path / "killed"),
