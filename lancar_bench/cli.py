@@ -457,7 +457,7 @@ def run(
 
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from lancar_bench.executors import make_executor
+    from lancar_bench.executors import check_executor
     from lancar_bench.matrix import eval_cells, resolve_run_config, train_cells
     from lancar_bench.render import render_run
     from lancar_bench.runner import run_matrix
@@ -474,7 +474,7 @@ def run(
         train_steps=train_steps,
         episode_steps=episode_steps,
     )
-    make_executor(executor, 1, Path("."), ray_address)  # bad names fail before anything is printed
+    check_executor(executor, ray_address)  # before anything is printed or written
     if resume and out is None:
         raise LancarError("--resume needs the --out of the run to continue")
     stamp = clock.strftime("%Y%m%d-%H%M%S")

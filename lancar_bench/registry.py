@@ -97,13 +97,17 @@ def resolve(kind: str, name: str) -> PluginInfo:
 
 def load_plugin(kind: str, name: str) -> Any:
     """Import and return the object registered as ``name`` in ``kind``."""
-    info = resolve(kind, name)
+    return load_entry(resolve(kind, name))
+
+
+def load_entry(info: PluginInfo) -> Any:
+    """Import and return a discovered plugin; a failing import names it and its distribution."""
     try:
         return info.entry_point.load()
     except Exception as error:  # a plugin's import may raise anything
         raise PluginError(
-            f'failed to load {KIND_SINGULAR[kind]} "{name}" from {info.distribution} {info.version}: '
-            f"{type(error).__name__}: {error}"
+            f'failed to load {KIND_SINGULAR[info.kind]} "{info.name}" from {info.distribution} '
+            f"{info.version}: {type(error).__name__}: {error}"
         ) from error
 
 
@@ -205,7 +209,7 @@ def inventory() -> tuple[dict[str, list[PluginListing]], list[PluginFault]]:
             claimants = [p for p in plugins if p.name == name]
             try:
                 info = resolve(kind, name)
-                obj = load_plugin(kind, name)
+                obj = load_entry(info)
             except PluginError as error:
                 distributions = " and ".join(p.distribution for p in claimants)
                 faults.append(PluginFault(kind, name, distributions, str(error)))

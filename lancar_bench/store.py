@@ -20,6 +20,8 @@ import shutil
 import subprocess
 import tempfile
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -82,6 +84,22 @@ def write_text_atomic(path: Path, text: str) -> None:
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+@contextmanager
+def atomic_folder(final: Path) -> Iterator[Path]:
+    """A temporary folder beside ``final`` to fill; renamed to ``final`` on success, else deleted."""
+    final = Path(final)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    partial = final.with_name(f".{final.name}.partial-{os.getpid()}")
+    shutil.rmtree(partial, ignore_errors=True)
+    partial.mkdir()
+    try:
+        yield partial
+        os.replace(partial, final)
+    except BaseException:
+        shutil.rmtree(partial, ignore_errors=True)
         raise
 
 
@@ -173,17 +191,10 @@ class RunStore:
 
     def commit_agent(self, cell: TrainCell, files: dict[str, bytes]) -> None:
         """Write one trained agent's folder atomically (a temporary folder, then a rename)."""
-        final = self.agent_dir(cell)
-        partial = final.with_name(f".{final.name}.partial-{os.getpid()}")
-        shutil.rmtree(partial, ignore_errors=True)
-        try:
+        with atomic_folder(self.agent_dir(cell)) as partial:
             write_folder(partial, files)
             for path in (partial, *partial.rglob("*")):
                 os.chmod(path, 0o755 if path.is_dir() else 0o644)
-            os.replace(partial, final)
-        except BaseException:
-            shutil.rmtree(partial, ignore_errors=True)
-            raise
 
     def cell_path(self, cell: EvalCell) -> Path:
         """CSV of one evaluation cell."""

@@ -12,9 +12,7 @@ from __future__ import annotations
 
 import csv
 import json
-import os
 import platform
-import shutil
 import tomllib
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
@@ -190,30 +188,25 @@ def train(config: TrainingConfig, out: Path, on_progress: Any = None, log_every:
 
     ``out`` must not exist yet (nothing is overwritten); it appears complete or not at all.
     """
+    from lancar_bench.store import atomic_folder
+
     out = Path(out)
     if out.exists():
         raise LancarError(f"output folder {str(out)!r} already exists; choose a new --out")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    partial = out.with_name(f".{out.name}.partial-{os.getpid()}")
-    shutil.rmtree(partial, ignore_errors=True)
-    partial.mkdir()
     backbone = build_backbone(config)
     try:
-        backbone.build(TrainingEnvFactory(config, backbone.terrain_selector), config.n_envs, config.seed)
-        every = log_every or max(config.train_steps // 100, config.episode_steps)
-        backbone.learn(config.train_steps, on_progress=on_progress, log_every=every)
-        backbone.save(partial)
-        write_curve(partial / CURVE_FILE, backbone.curve)
-        record = {
-            "config": config.as_dict(),
-            "versions": package_versions(),
-            "files": sorted(p.name for p in partial.iterdir()) + [CONFIG_FILE],
-        }
-        (partial / CONFIG_FILE).write_text(json.dumps(record, indent=2))
-        os.replace(partial, out)
-    except BaseException:
-        shutil.rmtree(partial, ignore_errors=True)
-        raise
+        with atomic_folder(out) as partial:
+            backbone.build(TrainingEnvFactory(config, backbone.terrain_selector), config.n_envs, config.seed)
+            every = log_every or max(config.train_steps // 100, config.episode_steps)
+            backbone.learn(config.train_steps, on_progress=on_progress, log_every=every)
+            backbone.save(partial)
+            write_curve(partial / CURVE_FILE, backbone.curve)
+            record = {
+                "config": config.as_dict(),
+                "versions": package_versions(),
+                "files": sorted(p.name for p in partial.iterdir()) + [CONFIG_FILE],
+            }
+            (partial / CONFIG_FILE).write_text(json.dumps(record, indent=2))
     finally:
         backbone.close()
     return out

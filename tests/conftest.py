@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import sys
-from collections.abc import Iterator
+import time
+from collections.abc import Iterator, Sequence
+from pathlib import Path
 
 import gymnasium as gym
 import pytest
@@ -27,18 +31,55 @@ def make_env() -> Iterator:
         env.close()
 
 
-def run_cli(*args: str, stdin: str | None = None, timeout: float = 900) -> subprocess.CompletedProcess:
-    """Run the real ``lancar-bench`` command line in a subprocess, as a user would."""
+def cli_command(*args: str) -> list[str]:
+    """The argv of the real ``lancar-bench`` command line."""
+    return [sys.executable, "-m", "lancar_bench.cli", *args]
+
+
+def run_cli(
+    *args: str,
+    stdin: str | None = None,
+    timeout: float = 900,
+    env: dict[str, str] | None = None,
+    prefix: Sequence[str] = (),
+) -> subprocess.CompletedProcess:
+    """Run the real ``lancar-bench`` command line in a subprocess, as a user would.
+
+    ``prefix`` runs it under another command (e.g. strace); ``env`` replaces the environment.
+    """
     return subprocess.run(
-        [sys.executable, "-m", "lancar_bench.cli", *args],
+        [*prefix, *cli_command(*args)],
         capture_output=True,
         text=True,
         input=stdin,
         timeout=timeout,
+        env=env,
     )
+
+
+def kill_after_first_cell(out: Path, *args: str, env: dict[str, str] | None = None) -> None:
+    """Start ``lancar-bench run ARGS --out OUT`` and SIGKILL it (and its workers) once a cell is committed."""
+    process = subprocess.Popen(
+        cli_command("run", *args, "--out", str(out)),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+        env=env,
+    )
+    deadline = time.time() + 600
+    while time.time() < deadline and not list((out / "cells").glob("*.csv")):
+        time.sleep(0.2)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
 
 
 @pytest.fixture(scope="session")
 def cli():
     """The :func:`run_cli` helper, for end-to-end tests."""
     return run_cli
+
+
+@pytest.fixture(scope="session")
+def kill_run():
+    """The :func:`kill_after_first_cell` helper, for kill-and-resume tests."""
+    return kill_after_first_cell

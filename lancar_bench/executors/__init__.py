@@ -9,15 +9,24 @@ from lancar_bench.executors.base import Executor, Finished, Task
 
 EXECUTORS = ("local", "ray")
 
-__all__ = ["EXECUTORS", "Executor", "Finished", "Task", "make_executor"]
+__all__ = ["EXECUTORS", "Executor", "Finished", "Task", "check_executor", "make_executor"]
 
 
-def make_executor(name: str, workers: int, run_folder: Path, ray_address: str | None = None) -> Executor:
-    """The executor ``name`` for ``workers`` parallel tasks; bad names name the valid ones."""
+def check_executor(name: str, ray_address: str | None = None) -> None:
+    """Refuse an unknown executor, a Ray address without Ray, or Ray not installed (naming the fix)."""
     if name not in EXECUTORS:
         raise LancarError(f"unknown executor {name!r}; valid executors are {', '.join(EXECUTORS)}")
     if ray_address is not None and name != "ray":
         raise LancarError(f"--ray-address {ray_address!r} needs --executor ray (got --executor {name})")
+    if name == "ray":
+        from lancar_bench.executors.ray_executor import check_ray_installed
+
+        check_ray_installed()
+
+
+def make_executor(name: str, workers: int, run_folder: Path, ray_address: str | None = None) -> Executor:
+    """The executor ``name`` for ``workers`` parallel tasks (checked by :func:`check_executor`)."""
+    check_executor(name, ray_address)
     if name == "local":
         from lancar_bench.executors.local import LocalExecutor
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import ctypes
 import multiprocessing
-import os
 import signal
 import sys
 import traceback
@@ -44,7 +43,6 @@ def die_with_parent() -> None:
 
 def _worker(connection: Connection, function: Any, args: tuple[Any, ...]) -> None:
     die_with_parent()
-    os.environ.setdefault("LANCAR_BENCH_TORCH_THREADS", "1")
     try:
         answer = ("ok", function(*args))
     except BaseException as error:  # noqa: BLE001 - everything is reported to the parent
@@ -107,21 +105,18 @@ class LocalExecutor(Executor):
             task, process = self.running.pop(receiver)
             try:
                 status, payload = receiver.recv()
-            except (EOFError, OSError):
-                process.join()
-                finished.append(
-                    Finished(
-                        task, error=f"worker died ({exit_description(process.exitcode)})", worker_died=True
-                    )
-                )
-                continue
+            except (EOFError, OSError):  # the process ended without answering
+                status, payload = "died", None
             finally:
                 receiver.close()
             process.join()
             if status == "ok":
                 finished.append(Finished(task, value=payload))
-            else:
+            elif status == "error":
                 finished.append(Finished(task, error=payload))
+            else:
+                reason = f"worker died ({exit_description(process.exitcode)})"
+                finished.append(Finished(task, error=reason, worker_died=True))
         return finished
 
     def stop(self) -> None:

@@ -45,8 +45,7 @@ INSTANCE_TOKEN = secrets.token_hex(32)
 
 
 def _call(function: Any, *args: Any) -> Any:
-    """The Ray task body: one torch thread per task, as in the local executor."""
-    os.environ.setdefault("LANCAR_BENCH_TORCH_THREADS", "1")
+    """The Ray task body (one remote function serves every task)."""
     return function(*args)
 
 
@@ -57,14 +56,6 @@ def check_ray_installed() -> None:
     """Fail with the extra to install when Ray is missing (without importing it)."""
     if importlib.util.find_spec("ray") is None:
         raise LancarError(MISSING_RAY)
-
-
-def import_ray() -> Any:
-    """The ray module (after :func:`check_ray_installed`)."""
-    check_ray_installed()
-    import ray
-
-    return ray
 
 
 class RayExecutor(Executor):
@@ -78,7 +69,6 @@ class RayExecutor(Executor):
         self.address = address
         self.refs: dict[Any, Task] = {}
         self.ray: Any = None
-        check_ray_installed()  # a missing extra fails before the run folder is touched
         self._saved_environment: dict[str, str | None] = {}
         self._link: Path | None = None
         self._saved_cluster_flag: bool | None = None
@@ -91,25 +81,26 @@ class RayExecutor(Executor):
     # ------------------------------------------------------------------ lifecycle
     def start(self) -> None:
         """Join the cluster, or start the local instance."""
+        check_ray_installed()
         if self.address is None:
             self._set_environment(self._local_environment())
-        self.ray = import_ray()
-        if self.address is None:
-            # Ray reads RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER when first imported; it may have been
-            # imported before the environment was set, so the driver's copy is set too.
-            from ray._private import ray_constants
+        import ray
 
-            self._saved_cluster_flag = ray_constants.ENABLE_RAY_CLUSTER
-            ray_constants.ENABLE_RAY_CLUSTER = False
-        remote = self.ray.remote(_call)
-        self._remote = remote.options(num_cpus=1, max_retries=0)
+        self.ray = ray
+        self._remote = ray.remote(_call).options(num_cpus=1, max_retries=0)
         if self.address is not None:
             try:
-                self.ray.init(address=self.address, log_to_driver=False, configure_logging=False)
+                ray.init(address=self.address, log_to_driver=False, configure_logging=False)
             except Exception as error:  # Ray raises ConnectionError, ValueError, RuntimeError ...
                 raise LancarError(f"cannot connect to the Ray cluster at {self.address!r}: {error}") from None
             return
-        self.ray.init(
+        # Ray reads RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER when first imported; it may have been imported
+        # before the environment was set, so the driver's copy is set too.
+        from ray._private import ray_constants
+
+        self._saved_cluster_flag = ray_constants.ENABLE_RAY_CLUSTER
+        ray_constants.ENABLE_RAY_CLUSTER = False
+        ray.init(
             num_cpus=self.workers,
             _node_ip_address=LOOPBACK,
             include_dashboard=False,

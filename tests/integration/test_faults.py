@@ -6,8 +6,6 @@ SIGKILLs its own process when built; it is found through its entry point, as any
 
 import importlib.util
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
@@ -20,15 +18,14 @@ MATRIX = ["--preset", "smoke", "--cases", "A", "--methods", "none", "--episodes"
 KEYS = ["case", "method", "backbone", "seed", "episode"]
 
 
-def lancar_bench(*args, **env):
-    environment = {**os.environ, "PYTHONPATH": str(STAND_INS), **env}
-    return subprocess.run(
-        [sys.executable, "-m", "lancar_bench.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=900,
-        env=environment,
-    )
+@pytest.fixture
+def lancar_bench(cli):
+    """The CLI with the stand-in plugin on the path; keyword arguments add environment variables."""
+
+    def run(*args, **env):
+        return cli(*args, env={**os.environ, "PYTHONPATH": str(STAND_INS), **env})
+
+    return run
 
 
 def numbers(folder, backbone):
@@ -47,7 +44,9 @@ RAY = pytest.param(
 
 
 @pytest.mark.parametrize("executor", ["local", RAY])
-def test_a_task_whose_worker_dies_once_is_retried_and_gives_the_same_numbers(tmp_path, executor):
+def test_a_task_whose_worker_dies_once_is_retried_and_gives_the_same_numbers(
+    tmp_path, executor, lancar_bench
+):
     killed = lancar_bench(
         "run", *MATRIX, "--backbones", "killer", "--executor", executor, "--out", str(tmp_path / "killed"),
         LANCAR_BENCH_KILL_ONCE=str(tmp_path / "killed-once"),
@@ -62,7 +61,7 @@ def test_a_task_whose_worker_dies_once_is_retried_and_gives_the_same_numbers(tmp
     pd.testing.assert_frame_equal(retried.drop(columns="backbone"), reference.drop(columns="backbone"))
 
 
-def test_a_worker_that_keeps_dying_fails_its_cells_which_resume_retries(tmp_path):
+def test_a_worker_that_keeps_dying_fails_its_cells_which_resume_retries(tmp_path, lancar_bench):
     out = tmp_path / "run"
     first = lancar_bench("run", *MATRIX, "--backbones", "ars,killer", "--retries", "1", "--out", str(out))
     assert first.returncode == 1

@@ -3,12 +3,10 @@
 import os
 import re
 import shutil
-import signal
 import socket
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -26,34 +24,24 @@ KEYS = ["case", "method", "backbone", "seed", "episode"]
 IPV4 = re.compile(r"(?<![\d.])(\d{1,3}\.\d{1,3}\.\d{1,3}\.\d{1,3})(?![\d.])")
 
 
-def lancar_bench(*args, env=None, prefix=()):
-    return subprocess.run(
-        [*prefix, sys.executable, "-m", "lancar_bench.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=900,
-        env=env,
-    )
-
-
 def numbers(folder):
     frame = pd.read_csv(folder / "episodes.csv")
     return frame.sort_values(KEYS)[[*KEYS, "reward", "distance", "steps", "fell"]].reset_index(drop=True)
 
 
 @pytest.fixture(scope="module")
-def local_run(tmp_path_factory):
+def local_run(tmp_path_factory, cli):
     out = tmp_path_factory.mktemp("local") / "run"
-    result = lancar_bench("run", *MATRIX, "--out", str(out))
+    result = cli("run", *MATRIX, "--out", str(out))
     assert result.returncode == 0, result.stderr
     return out
 
 
 @pytest.fixture(scope="module")
-def ray_run(tmp_path_factory):
+def ray_run(tmp_path_factory, cli):
     out = tmp_path_factory.mktemp("ray") / "run"
     default_sessions = set(Path(tempfile.gettempdir(), "ray").glob("session_*"))
-    result = lancar_bench("run", *MATRIX, "--executor", "ray", "--out", str(out))
+    result = cli("run", *MATRIX, "--executor", "ray", "--out", str(out))
     assert result.returncode == 0, result.stderr + result.stdout
     return out, default_sessions
 
@@ -84,10 +72,10 @@ def test_the_local_ray_instance_names_only_loopback_addresses_in_its_logs(ray_ru
 
 
 @pytest.mark.skipif(shutil.which("strace") is None, reason="needs strace")
-def test_the_local_ray_instance_connects_to_loopback_only(tmp_path):
+def test_the_local_ray_instance_connects_to_loopback_only(tmp_path, cli):
     """Every connect() of the run and of every Ray process goes to loopback (or a Unix socket)."""
     trace = tmp_path / "connect.trace"
-    result = lancar_bench(
+    result = cli(
         "run", *MATRIX[:2], "--cases", "A", "--methods", "none", "--backbones", "ars", "--episodes", "1",
         "--executor", "ray", "--workers", "2", "--out", str(tmp_path / "run"),
         prefix=("strace", "-f", "-e", "trace=connect", "-o", str(trace)),
@@ -135,21 +123,13 @@ def ray_cluster(tmp_path):
 
 
 def test_a_run_killed_locally_resumes_on_a_running_cluster_with_the_same_numbers(
-    tmp_path, ray_cluster, local_run
+    tmp_path, ray_cluster, local_run, cli, kill_run
 ):
     address, env = ray_cluster
     out = tmp_path / "run"
-    process = subprocess.Popen(
-        [sys.executable, "-m", "lancar_bench.cli", "run", *MATRIX, "--out", str(out)],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=env,
-    )  # fmt: skip
-    deadline = time.time() + 600
-    while time.time() < deadline and not list((out / "cells").glob("*.csv")):
-        time.sleep(0.2)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
+    kill_run(out, *MATRIX, env=env)
     assert not (out / "episodes.csv").exists()  # it died mid-run
-    rest = lancar_bench(
+    rest = cli(
         "run", *MATRIX, "--executor", "ray", "--ray-address", address, "--resume", "--out", str(out), env=env
     )
     assert rest.returncode == 0, rest.stderr + rest.stdout

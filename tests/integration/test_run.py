@@ -1,11 +1,6 @@
 """End-to-end: ``lancar-bench run`` at the smoke budget, as a user runs it."""
 
 import json
-import os
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -39,10 +34,6 @@ CONTRACT_COLUMNS = [
     "translator",
 ]
 PAPER_CSV = Path(__file__).resolve().parents[3] / "shared" / "reference" / "paper_table3.csv"
-
-
-def command(*args):
-    return [sys.executable, "-m", "lancar_bench.cli", *args]
 
 
 def numbers(folder):
@@ -90,21 +81,11 @@ def test_one_worker_gives_exactly_the_numbers_of_two(small_run, tmp_path, cli):
 
 @pytest.mark.slow
 def test_a_run_killed_with_sigkill_and_resumed_gives_exactly_the_uninterrupted_episodes(
-    small_run, tmp_path, cli
+    small_run, tmp_path, cli, kill_run
 ):
     out, _ = small_run
     killed = tmp_path / "killed"
-    process = subprocess.Popen(
-        command("run", *SMALL, "--workers", "2", "--out", str(killed)),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,
-    )
-    deadline = time.time() + 600
-    while time.time() < deadline and not list((killed / "cells").glob("*.csv")):
-        time.sleep(0.2)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
+    kill_run(killed, *SMALL, "--workers", "2")
     assert not (killed / "episodes.csv").exists()  # it died mid-run
     resumed = cli("run", *SMALL, "--workers", "2", "--out", str(killed), "--resume")
     assert resumed.returncode == 0, resumed.stderr
