@@ -141,8 +141,12 @@ def run_matrix(
     if resume and (Path(out) / "config.json").is_file():
         run_id = store.read_record().get("run_id", run_id)
     chosen = make_executor(executor, workers, Path(out), ray_address)  # checks the names first
-    store.prepare(config, resume, run_record(config, workers, run_id))
-    with chosen:
+    resuming = store.check(config, resume)
+    if resuming:
+        store.clean_partials()
+    with chosen:  # an executor that fails to start leaves no config.json behind
+        if not resuming:
+            store.begin(run_record(config, workers, run_id))
         return MatrixRun(config, store, run_id, chosen, retries, on_progress).run()
 
 

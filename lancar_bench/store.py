@@ -135,8 +135,11 @@ class RunStore:
         self.cells = self.root / "cells"
 
     # ------------------------------------------------------------------ configuration
-    def prepare(self, config: RunConfig, resume: bool, record: dict[str, Any]) -> None:
-        """Start a new run folder, or check that ``--resume`` continues the same configuration."""
+    def check(self, config: RunConfig, resume: bool) -> bool:
+        """Whether ``--resume`` continues a saved run of the same configuration; writes nothing.
+
+        A new run needs an empty or missing folder; a resumed one the same configuration hash.
+        """
         existing = self.root / CONFIG_FILE
         if existing.is_file():
             if not resume:
@@ -155,12 +158,15 @@ class RunStore:
                     + "; ".join(config.differences(saved))
                     + ")"
                 )
-            self.clean_partials()
-            return
+            return True
         if self.root.exists() and any(self.root.iterdir()) and not resume:
             raise LancarError(f"{self.root} exists and is not empty; choose a new --out")
+        return False
+
+    def begin(self, record: dict[str, Any]) -> None:
+        """Write a new run's ``config.json`` (after :meth:`check` said it is new)."""
         self.root.mkdir(parents=True, exist_ok=True)
-        write_text_atomic(existing, json.dumps(record, indent=2))
+        write_text_atomic(self.root / CONFIG_FILE, json.dumps(record, indent=2))
 
     def read_record(self) -> dict[str, Any]:
         """The saved ``config.json``."""

@@ -1,6 +1,8 @@
 """The Ray executor: each task a Ray task with its resource request, on a cluster or a local instance.
 
-With ``address``, it joins that cluster (``ray start --head`` on the head node). Without, it starts
+With ``address``, it joins that cluster (``ray start --head`` on the head node); a cluster on
+127.0.0.1 is joined in single-machine mode (below), so the driver does not probe for an address
+either. Without ``address``, it starts
 a local instance for the run and stops it at the end, kept to loopback and to the run's folder:
 
 - node IP 127.0.0.1 and ``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``. Ray 2.61 turns a node IP of
@@ -58,6 +60,12 @@ def check_ray_installed() -> None:
         raise LancarError(MISSING_RAY)
 
 
+def is_loopback(address: str) -> bool:
+    """Whether a Ray address (``host:port``, ``ray://host:port``) names this machine's loopback."""
+    host = address.split("://", 1)[-1].rsplit(":", 1)[0].strip("[]")
+    return host in ("localhost", "::1") or host.startswith("127.")
+
+
 class RayExecutor(Executor):
     """Ray tasks of one CPU each, on the cluster at ``address`` or on a local instance."""
 
@@ -72,6 +80,8 @@ class RayExecutor(Executor):
         self._saved_environment: dict[str, str | None] = {}
         self._link: Path | None = None
         self._saved_cluster_flag: bool | None = None
+        self._started = False
+        self._folder_existed = True
 
     @property
     def temp_folder(self) -> Path:
@@ -82,24 +92,28 @@ class RayExecutor(Executor):
     def start(self) -> None:
         """Join the cluster, or start the local instance."""
         check_ray_installed()
+        self._folder_existed = self.run_folder.exists()
         if self.address is None:
             self._set_environment(self._local_environment())
         import ray
 
         self.ray = ray
         self._remote = ray.remote(_call).options(num_cpus=1, max_retries=0)
+        if self.address is None or is_loopback(self.address):
+            # Ray reads RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER when first imported; it may have been
+            # imported before the environment was set, so the driver's copy is set too. A
+            # cluster on this machine's loopback gets the same: its driver has no address to find.
+            from ray._private import ray_constants
+
+            self._saved_cluster_flag = ray_constants.ENABLE_RAY_CLUSTER
+            ray_constants.ENABLE_RAY_CLUSTER = False
         if self.address is not None:
             try:
                 ray.init(address=self.address, log_to_driver=False, configure_logging=False)
             except Exception as error:  # Ray raises ConnectionError, ValueError, RuntimeError ...
                 raise LancarError(f"cannot connect to the Ray cluster at {self.address!r}: {error}") from None
+            self._started = True
             return
-        # Ray reads RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER when first imported; it may have been imported
-        # before the environment was set, so the driver's copy is set too.
-        from ray._private import ray_constants
-
-        self._saved_cluster_flag = ray_constants.ENABLE_RAY_CLUSTER
-        ray_constants.ENABLE_RAY_CLUSTER = False
         ray.init(
             num_cpus=self.workers,
             _node_ip_address=LOOPBACK,
@@ -108,6 +122,7 @@ class RayExecutor(Executor):
             log_to_driver=False,
             configure_logging=False,
         )
+        self._started = True
 
     def _local_environment(self) -> dict[str, str]:
         home = self.run_folder / ".tmp" / "home"
@@ -160,8 +175,12 @@ class RayExecutor(Executor):
             self._link.unlink(missing_ok=True)
             self._link = None
         if self.address is None and self.temp_folder.is_dir():
-            self._keep_logs()
+            if self._started:
+                self._keep_logs()
             shutil.rmtree(self.run_folder / ".tmp", ignore_errors=True)
+        if not self._started and not self._folder_existed:
+            shutil.rmtree(self.run_folder, ignore_errors=True)  # a failed start leaves no run folder
+        self._started = False
 
     def _keep_logs(self) -> None:
         for session in sorted(self.temp_folder.glob("session_2*")):

@@ -77,14 +77,22 @@ def test_the_local_ray_instance_connects_to_loopback_only(tmp_path, cli):
     trace = tmp_path / "connect.trace"
     result = cli(
         "run", *MATRIX[:2], "--cases", "A", "--methods", "none", "--backbones", "ars", "--episodes", "1",
-        "--executor", "ray", "--workers", "2", "--out", str(tmp_path / "run"),
-        prefix=("strace", "-f", "-e", "trace=connect", "-o", str(trace)),
+        "--executor", "ray", "--workers", "2", "--out", str(tmp_path / "run"), prefix=tracing(trace),
     )  # fmt: skip
     assert result.returncode == 0, result.stderr
+    assert outside_connects(trace) == []
+
+
+def tracing(trace: Path) -> tuple[str, ...]:
+    """A command prefix that records every connect() of a process tree (empty without strace)."""
+    return ("strace", "-f", "-e", "trace=connect", "-o", str(trace)) if shutil.which("strace") else ()
+
+
+def outside_connects(trace: Path) -> list[str]:
+    """The inet connect() calls of a trace that go anywhere but loopback."""
     calls = [line for line in trace.read_text().splitlines() if "connect(" in line and "AF_INET" in line]
     assert calls, "strace saw no inet connect at all; the check would prove nothing"
-    outside = [line for line in calls if "127.0.0.1" not in line and '"::1"' not in line]
-    assert outside == []
+    return [line for line in calls if "127.0.0.1" not in line and '"::1"' not in line]
 
 
 def free_port():
@@ -116,7 +124,8 @@ def ray_cluster(tmp_path):
     )  # fmt: skip
     assert started.returncode == 0, started.stderr + started.stdout
     try:
-        yield f"127.0.0.1:{port}", env
+        # the run gets the token but not the single-machine switch: it must set that itself
+        yield f"127.0.0.1:{port}", {k: v for k, v in env.items() if k != "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"}
     finally:
         subprocess.run([*ray, "stop", "--force"], capture_output=True, env=env, timeout=120)
         shutil.rmtree(home, ignore_errors=True)
@@ -129,9 +138,13 @@ def test_a_run_killed_locally_resumes_on_a_running_cluster_with_the_same_numbers
     out = tmp_path / "run"
     kill_run(out, *MATRIX, env=env)
     assert not (out / "episodes.csv").exists()  # it died mid-run
+    trace = tmp_path / "connect.trace"
     rest = cli(
-        "run", *MATRIX, "--executor", "ray", "--ray-address", address, "--resume", "--out", str(out), env=env
-    )
+        "run", *MATRIX, "--executor", "ray", "--ray-address", address, "--resume", "--out", str(out),
+        env=env, prefix=tracing(trace), timeout=300,  # probing for its address, it used to hang
+    )  # fmt: skip
     assert rest.returncode == 0, rest.stderr + rest.stdout
     assert "already done" in rest.stdout and " 0 already done" not in rest.stdout
     pd.testing.assert_frame_equal(numbers(out), numbers(local_run))
+    if trace.exists():  # joining a loopback cluster, the driver does not probe for its address
+        assert outside_connects(trace) == []

@@ -89,3 +89,24 @@ def test_the_ray_executor_without_ray_names_the_extra_to_install(tmp_path, monke
     with pytest.raises(LancarError, match=r'--executor ray needs Ray: pip install "lancar-bench\[ray\]"'):
         make_executor("ray", 2, tmp_path)
     assert not any(tmp_path.iterdir())
+
+
+def test_an_executor_that_fails_to_start_leaves_no_run_folder(tmp_path, monkeypatch):
+    """A stand-in for a Ray that cannot start: ``ray.init`` raises, after the local setup ran."""
+    ray = pytest.importorskip("ray")
+    from lancar_bench.matrix import resolve_run_config
+    from lancar_bench.runner import run_matrix
+
+    def unreachable(*args, **kwargs):
+        raise ConnectionError("timed out waiting for GCS")
+
+    monkeypatch.setattr(ray, "init", unreachable)
+    config = resolve_run_config("lancar-paper", "A", "none", "ars", episodes=1, preset="smoke")
+    home = os.environ.get("HOME")
+    with pytest.raises(ConnectionError, match="timed out"):
+        run_matrix(config, tmp_path / "run", 1, executor="ray")
+    assert not (tmp_path / "run").exists()  # no config.json, no session folder, no logs
+    assert os.environ.get("HOME") == home  # the instance's environment is undone
+    with pytest.raises(LancarError, match="cannot connect to the Ray cluster at '127.0.0.1:1'"):
+        run_matrix(config, tmp_path / "run", 1, executor="ray", ray_address="127.0.0.1:1")
+    assert not (tmp_path / "run").exists()
