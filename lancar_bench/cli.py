@@ -192,23 +192,40 @@ def describe(
     toml: Annotated[
         bool, typer.Option("--toml", help="With --sample: print a pack's [training] section.")
     ] = False,
+    spoken: Annotated[
+        str | None,
+        typer.Option(
+            "--spoken",
+            help="With --toml: property counts a training sentence names, e.g. 3,4,5 ([training] spoken).",
+        ),
+    ] = None,
     describer: Annotated[str, typer.Option("--describer", help="template (offline) or llm.")] = "template",
 ) -> None:
     """Print low-level descriptions for given, or sampled, terrain parameters."""
     from lancar_bench.context import normalise_levels
     from lancar_bench.language.describe import LLMDescriber, TemplateDescriber
     from lancar_bench.rollout import parse_terrain_assignments
-    from lancar_bench.scenarios import sample_training_terrains, training_toml
+    from lancar_bench.scenarios import check_spoken, sample_training_terrains, training_toml
 
     describers = {"template": TemplateDescriber, "llm": LLMDescriber}
     if describer not in describers:
         raise LancarError(f"unknown describer {describer!r}; valid describers are {', '.join(describers)}")
+    counts = None
+    if spoken is not None:
+        if not toml:
+            raise LancarError("--spoken goes with --sample and --toml")
+        try:
+            counts = check_spoken([int(part) for part in spoken.split(",")], "--spoken")
+        except ValueError:
+            raise LancarError(
+                f"--spoken must be comma-separated property counts from 1 to 5, got {spoken!r}"
+            ) from None
     if sample:
         if terrain or levels:
             raise LancarError("give --sample, or --terrain/--level values, not both")
         sampled = sample_training_terrains(seed, sample)
         if toml:
-            console.print(training_toml(sampled, seed), markup=False, highlight=False)
+            console.print(training_toml(sampled, seed, counts), markup=False, highlight=False, soft_wrap=True)
             return
         engine = describers[describer]()
         for entry in sampled:
@@ -331,7 +348,7 @@ def train(
         str, typer.Option("--method", help="Encoder plugin: none, indexing, embedding, oracle.")
     ],
     out: Annotated[Path, typer.Option("--out", help="Folder for the trained agent (must not exist).")],
-    preset: Annotated[str, typer.Option("--preset", help="Budget: smoke, quick or paper.")] = "quick",
+    preset: Annotated[str, typer.Option("--preset", help="Budget: smoke, quick, standard or paper.")] = "quick",
     seed: Annotated[int, typer.Option("--seed", help="Training seed.")] = 0,
     scenario: Annotated[str, typer.Option("--scenario", help="Scenario pack.")] = "lancar-paper",
     train_steps: Annotated[
@@ -414,14 +431,14 @@ def run(
     ] = None,
     methods: Annotated[
         str | None,
-        typer.Option("--methods", help="Comma-separated encoders (default: none,indexing,embedding)."),
+        typer.Option("--methods", help="Comma-separated encoders (default: none,indexing,embedding,oracle)."),
     ] = None,
     backbones: Annotated[
         str | None, typer.Option("--backbones", help="Comma-separated backbones (default: ars,sac,td3,ppo).")
     ] = None,
     seeds: Annotated[int, typer.Option("--seeds", help="Training seeds per (method, backbone).")] = 1,
     episodes: Annotated[int, typer.Option("--episodes", help="Evaluation episodes per cell.")] = 16,
-    preset: Annotated[str, typer.Option("--preset", help="Budget: smoke, quick or paper.")] = "quick",
+    preset: Annotated[str, typer.Option("--preset", help="Budget: smoke, quick, standard or paper.")] = "quick",
     workers: Annotated[
         int | None, typer.Option("--workers", min=1, help="Worker processes (default: cores).")
     ] = None,

@@ -15,7 +15,7 @@ from typing import Any
 
 from lancar_bench.errors import LancarError
 
-DEFAULT_METHODS = ("none", "indexing", "embedding")
+DEFAULT_METHODS = ("none", "indexing", "embedding", "oracle")
 DEFAULT_BACKBONES = ("ars", "sac", "td3", "ppo")
 
 

@@ -152,7 +152,12 @@ def _borrow_training(pack: Any) -> Any:
             f"scenario {pack.name!r} borrows training terrains from {lender.name!r}, which borrows "
             f"them from {lender.training_from!r}; name the pack that defines them"
         )
-    return replace(pack, training=lender.training, training_seed=lender.training_seed)
+    return replace(
+        pack,
+        training=lender.training,
+        training_seed=lender.training_seed,
+        training_spoken=lender.training_spoken,
+    )
 
 
 def load_all_scenarios() -> list[Any]:

@@ -29,7 +29,7 @@ METHOD_LABELS = {
     "none": "No-Context",
     "indexing": "LANCAR (Indexing)",
     "embedding": "LANCAR (Embedding)",
-    "oracle": "Oracle",
+    "oracle": "Oracle (upper bound)",
 }
 METHOD_ORDER = ("none", "indexing", "embedding", "oracle")
 BACKBONE_ORDER = ("ars", "sac", "td3", "ppo")

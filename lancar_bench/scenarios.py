@@ -7,6 +7,7 @@ A pack is a TOML file (the paper's is ``scenarios/lancar-paper.toml``)::
 
     [training]
     seed = 7                      # the seed the terrains were sampled with
+    spoken = [3, 4, 5]            # properties named per training episode (default: all five)
     [[training.terrains]]
     id = "train-0"
     description = "This environment has ..."
@@ -34,7 +35,7 @@ from __future__ import annotations
 
 import tomllib
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -43,6 +44,20 @@ from lancar_bench.errors import LancarError
 from lancar_bench.terrain import PROPERTY_NAMES, Terrain
 
 CONTEXT_LEVELS = ("low", "high")
+
+
+def check_spoken(spoken: Sequence[int] | None, where: str = "spoken") -> tuple[int, ...] | None:
+    """Validate a list of property counts (1 to 5) a training sentence may name; None passes."""
+    if spoken is None:
+        return None
+    counts = tuple(spoken) if isinstance(spoken, (list, tuple)) else (spoken,)
+    valid = range(1, len(PROPERTY_NAMES) + 1)
+    if not counts or any(isinstance(c, bool) or not isinstance(c, int) or c not in valid for c in counts):
+        raise ScenarioError(
+            f"{where} must be a non-empty list of property counts from 1 to {len(PROPERTY_NAMES)}, "
+            f"got {spoken!r}"
+        )
+    return counts
 
 
 class ScenarioError(LancarError, ValueError):
@@ -76,6 +91,23 @@ class ScenarioTerrain:
         truth = self.true_levels
         return {name: truth[name] if name in self.informs else None for name in PROPERTY_NAMES}
 
+    def spoken_variant(self, properties: Sequence[str]) -> ScenarioTerrain:
+        """This terrain as a sentence naming only ``properties`` would describe it.
+
+        The sentence comes from the template describer, its phrasing seeded by the terrain's index
+        and the subset, so a variant is always the same sentence; naming all five properties keeps
+        the terrain's own sentence.
+        """
+        from lancar_bench.language.describe import TemplateDescriber
+
+        chosen = tuple(name for name in PROPERTY_NAMES if name in properties)
+        if chosen == PROPERTY_NAMES:
+            return replace(self, informs=PROPERTY_NAMES)
+        mask = sum(1 << PROPERTY_NAMES.index(name) for name in chosen)
+        seed = (self.index or 0) * 100 + mask
+        text = TemplateDescriber().describe(self.terrain, seed=seed, properties=chosen)
+        return replace(self, description=text, informs=chosen)
+
 
 @dataclass(frozen=True)
 class ScenarioPack:
@@ -89,6 +121,9 @@ class ScenarioPack:
     source: str = "<data>"
     training_from: str | None = None
     """The pack whose training terrains this one borrows (``[training] from = "..."``)."""
+    training_spoken: tuple[int, ...] | None = None
+    """How many properties each training episode's sentence names (``[training] spoken``), one
+    count drawn per episode; None: every episode uses the terrain's own (five-property) sentence."""
 
     def case(self, case_id: str) -> ScenarioTerrain:
         """The evaluation case ``case_id``; an unknown id names the valid ones."""
@@ -144,6 +179,7 @@ def parse_pack(data: Mapping[str, Any], source: str = "<data>") -> ScenarioPack:
                 raise ScenarioError(f"{source}: duplicate {kind} id {entry.id!r}")
             seen.add(entry.id)
     seed = training_table.get("seed")
+    spoken = check_spoken(training_table.get("spoken"), f"{source}: training.spoken")
     return ScenarioPack(
         name=str(name),
         description=str(data.get("description", "")),
@@ -152,6 +188,7 @@ def parse_pack(data: Mapping[str, Any], source: str = "<data>") -> ScenarioPack:
         training_seed=int(seed) if seed is not None else None,
         source=source,
         training_from=training_from,
+        training_spoken=spoken,
     )
 
 
@@ -226,23 +263,36 @@ def packaged_pack(package: str, filename: str) -> ScenarioPack:
 
 
 def sample_training_terrains(seed: int, count: int) -> list[ScenarioTerrain]:
-    """``count`` terrains drawn uniformly in the paper's ranges, each with its template description.
+    """``count`` terrains drawn in the paper's ranges, each with its template description.
 
-    This is how the paper builds its training set (random parameters, then a generated low-level
-    description); the pack stores the result, and a test checks it still matches this function.
+    The draw is stratified by level: for each property, every one of the five levels is taken
+    once (in a seeded random order of terrains) before any is taken twice, and the value is
+    uniform inside its level's interval. With ``count`` >= 5, every level of every property occurs
+    in training, so no evaluation level is one training never showed. This is how the paper
+    builds its training set (random parameters, then a generated low-level description), with
+    coverage added; the pack stores the result, and a test checks it still matches this function.
     """
     import numpy as np
 
+    from lancar_bench.context import LEVELS, level_interval, value_to_level
     from lancar_bench.language.describe import TemplateDescriber
-    from lancar_bench.terrain import PROPERTY_SPACE
 
     rng = np.random.default_rng(seed)
+    levels_of = {}
+    for name in PROPERTY_NAMES:
+        cover = np.resize(rng.permutation(len(LEVELS)), count)  # each level once, then repeats
+        levels_of[name] = rng.permutation(cover)
     describer = TemplateDescriber()
     terrains = []
     for index in range(count):
-        values = {name: float(rng.uniform(spec.lower, spec.upper)) for name, spec in PROPERTY_SPACE.items()}
-        # Round to what a person would write in a data file; levels are unaffected.
-        values = {name: float(f"{value:.4g}") for name, value in values.items()}
+        values = {}
+        for name in PROPERTY_NAMES:
+            level = LEVELS[int(levels_of[name][index])]
+            low, high = level_interval(name, level)
+            margin = 0.02 * (high - low)  # rounding below must not cross into the next level
+            # Round to what a person would write in a data file.
+            values[name] = float(f"{rng.uniform(low + margin, high - margin):.4g}")
+            assert value_to_level(name, values[name]) == level
         terrain = Terrain.from_mapping(values)
         terrains.append(
             ScenarioTerrain(
@@ -255,9 +305,14 @@ def sample_training_terrains(seed: int, count: int) -> list[ScenarioTerrain]:
     return terrains
 
 
-def training_toml(terrains: Sequence[ScenarioTerrain], seed: int) -> str:
+def training_toml(
+    terrains: Sequence[ScenarioTerrain], seed: int, spoken: Sequence[int] | None = None
+) -> str:
     """The ``[training]`` section of a pack for sampled terrains."""
-    lines = ["[training]", f"seed = {seed}", ""]
+    lines = ["[training]", f"seed = {seed}"]
+    if spoken is not None:
+        lines.append(f"spoken = [{', '.join(str(int(c)) for c in spoken)}]")
+    lines.append("")
     for entry in terrains:
         values = ", ".join(f"{name} = {value:g}" for name, value in entry.terrain.as_dict().items())
         lines += [

@@ -62,11 +62,25 @@ def _normalised(vec_env: Any, hyperparameters: Mapping[str, Any]) -> Any:
 
     if not (hyperparameters.get("normalize_observations") or hyperparameters.get("normalize_rewards")):
         return vec_env
-    return VecNormalize(
+    normalised = VecNormalize(
         vec_env,
         norm_obs=bool(hyperparameters.get("normalize_observations")),
         norm_reward=bool(hyperparameters.get("normalize_rewards")),
     )
+    if normalised.norm_obs:
+        from lancar_bench.backbones.normalise import SensorStatistics
+
+        shape = normalised.obs_rms.mean.shape
+        normalised.obs_rms = SensorStatistics(shape, context_dim(vec_env), normalised.epsilon)
+    return normalised
+
+
+def context_dim(vec_env: Any) -> int:
+    """How many trailing observation entries are context (0 for an env without the wrapper)."""
+    try:
+        return int(vec_env.get_attr("context_dim")[0])
+    except AttributeError:
+        return 0
 
 
 class ProgressRecorder:

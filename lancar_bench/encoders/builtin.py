@@ -91,7 +91,13 @@ class EmbeddingEncoder(ContextEncoder):
 
 
 class OracleEncoder(ContextEncoder):
-    """Oracle: the one-hot of the terrain's true levels (upper bound for ablations)."""
+    """Oracle: a perfect translator, the upper bound of what the sentence can tell the policy.
+
+    It encodes the true level of every property the episode's sentence speaks of (``informs``),
+    and leaves the others unknown as a sentence leaves them unspoken. In training it therefore
+    sees exactly what Embedding sees wherever the translator is exact (the lexicon is, on the
+    describer's sentences), so Embedding − Oracle measures translation alone.
+    """
 
     name = "oracle"
 
@@ -101,9 +107,9 @@ class OracleEncoder(ContextEncoder):
         return EMBEDDING_DIM
 
     def encode(self, terrain: ScenarioTerrain, phase: Phase) -> np.ndarray:
-        """One-hot of the true levels of the physical parameters."""
-        return encode_levels(terrain.true_levels)
+        """One-hot of the true levels of the properties the sentence speaks of."""
+        return encode_levels(terrain.expected_levels)
 
     def describe(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
-        """The true levels."""
-        return dict(terrain.true_levels)
+        """The true levels of the properties the sentence speaks of (None elsewhere)."""
+        return dict(terrain.expected_levels)

@@ -11,7 +11,8 @@ from gymnasium import spaces
 
 from lancar_bench.encoders.base import PHASES, ContextEncoder, Phase
 from lancar_bench.errors import LancarError
-from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
+from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain, check_spoken
+from lancar_bench.terrain import PROPERTY_NAMES
 
 SELECTORS = ("random", "cycle")
 
@@ -24,6 +25,16 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
     ``"cycle"`` walks a seeded permutation of the terrains in order, so episode k and episode
     k + len(terrains) share a terrain (ARS uses this to pair +delta and -delta). Context is fixed
     within an episode, the paper's assumption. ``info`` gains ``terrain_id`` and ``context``.
+
+    A reset that follows a reset without any step in between keeps that reset's terrain (and
+    sentence): the episode it chose was never walked. Callers that reset twice per episode
+    (sb3-contrib's ARS evaluates each candidate with ``evaluate_policy``, which resets, after the
+    VecEnv's own auto-reset) would otherwise skip every other terrain of the cycle.
+
+    ``spoken`` (training only): how many properties each episode's sentence names, one count drawn
+    per episode, then a random subset of that size, described by the template describer; None
+    keeps each terrain's own sentence. This is how training sentences leave properties unspoken
+    the way evaluation sentences do (:meth:`ScenarioTerrain.spoken_variant`).
     """
 
     def __init__(
@@ -33,9 +44,10 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         terrains: Sequence[ScenarioTerrain],
         phase: Phase,
         selector: str = "random",
+        spoken: Sequence[int] | None = None,
     ) -> None:
         gym.utils.RecordConstructorArgs.__init__(
-            self, encoder=encoder, terrains=terrains, phase=phase, selector=selector
+            self, encoder=encoder, terrains=terrains, phase=phase, selector=selector, spoken=spoken
         )
         if selector not in SELECTORS:
             raise LancarError(
@@ -50,6 +62,13 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
             raise LancarError("the context wrapper needs at least one terrain")
         self.encoder, self.terrains, self.phase = encoder, tuple(terrains), phase
         self._by_id = {t.id: t for t in self.terrains}
+        self.spoken = check_spoken(spoken)
+        self.sensor_dim = int(np.prod(env.observation_space.shape))
+        """Observation entries that are sensors; the last :attr:`context_dim` are the context."""
+        self.context_dim = int(encoder.dim)
+        self._variants: dict[tuple[str, tuple[str, ...]], ScenarioTerrain] = {}
+        self._episode: ScenarioTerrain | None = None
+        self._stepped = False
         inner = env.observation_space
         low = np.concatenate([inner.low, np.zeros(encoder.dim, np.float32)])
         high = np.concatenate([inner.high, np.ones(encoder.dim, np.float32)])
@@ -61,31 +80,51 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self._order = np.arange(len(self.terrains))
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict]:
-        """Choose the terrain, reset the inner env on it, and encode its context."""
+        """Choose the terrain (and its sentence), reset the inner env on it, and encode its context."""
         options = dict(options or {})
         if seed is not None:
             self._terrain_rng = np.random.default_rng(seed)
             self._order = self._terrain_rng.permutation(len(self.terrains))
             self._cycle_position = 0
         terrain_id = options.pop("terrain_id", None)
-        if terrain_id is None and self.selector == "cycle":
+        if terrain_id is not None:
+            if terrain_id not in self._by_id:
+                raise LancarError(f"unknown terrain_id {terrain_id!r}; valid ids are {', '.join(self._by_id)}")
+            episode = self._spoken_variant(self._by_id[terrain_id])
+        elif self._episode is not None and not self._stepped and seed is None:
+            episode = self._episode  # the last reset's episode was never walked: walk it now
+        else:
+            episode = self._spoken_variant(self._next_terrain())
+        self._episode, self._stepped = episode, False
+        options["terrain"] = episode.terrain
+        obs, info = self.env.reset(seed=seed, options=options)
+        self._context = np.asarray(self.encoder.encode(episode, self.phase), dtype=np.float32)
+        self._context_info = {"terrain_id": episode.id, "context": self.encoder.describe(episode, self.phase)}
+        return self._augment(obs), self._info(info)
+
+    def _next_terrain(self) -> ScenarioTerrain:
+        if self.selector == "cycle":
             terrain = self.terrains[int(self._order[self._cycle_position % len(self.terrains)])]
             self._cycle_position += 1
-        elif terrain_id is None:
-            terrain = self.terrains[int(self._terrain_rng.integers(len(self.terrains)))]
-        elif terrain_id in self._by_id:
-            terrain = self._by_id[terrain_id]
-        else:
-            raise LancarError(f"unknown terrain_id {terrain_id!r}; valid ids are {', '.join(self._by_id)}")
-        options["terrain"] = terrain.terrain
-        obs, info = self.env.reset(seed=seed, options=options)
-        self._context = np.asarray(self.encoder.encode(terrain, self.phase), dtype=np.float32)
-        self._context_info = {"terrain_id": terrain.id, "context": self.encoder.describe(terrain, self.phase)}
-        return self._augment(obs), self._info(info)
+            return terrain
+        return self.terrains[int(self._terrain_rng.integers(len(self.terrains)))]
+
+    def _spoken_variant(self, terrain: ScenarioTerrain) -> ScenarioTerrain:
+        """The terrain with this episode's sentence: ``spoken`` properties of it, drawn at random."""
+        if self.spoken is None or self.phase != "train":
+            return terrain
+        count = int(self.spoken[int(self._terrain_rng.integers(len(self.spoken)))])
+        chosen = self._terrain_rng.choice(len(PROPERTY_NAMES), size=count, replace=False)
+        properties = tuple(PROPERTY_NAMES[i] for i in sorted(chosen))
+        key = (terrain.id, properties)
+        if key not in self._variants:
+            self._variants[key] = terrain.spoken_variant(properties)
+        return self._variants[key]
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict]:
         """Step the inner env and append the episode's context."""
         obs, reward, terminated, truncated, info = self.env.step(action)
+        self._stepped = True
         return self._augment(obs), reward, terminated, truncated, self._info(info)
 
     def _info(self, info: dict[str, Any]) -> dict[str, Any]:
@@ -110,10 +149,14 @@ def make_context_env(
     env_options: Mapping[str, Any] | None = None,
     selector: str = "random",
 ) -> ContextObservationWrapper:
-    """``lancar_bench/Quadruped-v0`` limited to ``episode_steps``, wrapped with ``method``'s context."""
+    """``lancar_bench/Quadruped-v0`` limited to ``episode_steps``, wrapped with ``method``'s context.
+
+    Training envs speak of the pack's ``training_spoken`` properties per episode.
+    """
     import lancar_bench
     from lancar_bench.registry import load_encoder
 
     encoder = load_encoder(method, pack, **dict(encoder_options or {}))
     env = gym.make(lancar_bench.ENV_ID, max_episode_steps=episode_steps, **dict(env_options or {}))
-    return ContextObservationWrapper(env, encoder, terrains, phase, selector=selector)
+    spoken = pack.training_spoken if phase == "train" else None
+    return ContextObservationWrapper(env, encoder, terrains, phase, selector=selector, spoken=spoken)

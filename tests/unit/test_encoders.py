@@ -5,6 +5,7 @@ from lancar_bench.context import encode_levels
 from lancar_bench.encoders.builtin import EmbeddingEncoder, IndexingEncoder, NoContextEncoder, OracleEncoder
 from lancar_bench.language.translation import Translation, Translator
 from lancar_bench.registry import load_encoder, load_scenario, plugin_names
+from lancar_bench.terrain import PROPERTY_NAMES
 
 
 @pytest.fixture(scope="module")
@@ -60,10 +61,21 @@ def test_embedding_defaults_to_lexicon_and_reads_low_level_cases(pack):
     np.testing.assert_array_equal(encoder.encode(case, "eval"), encode_levels(case.expected_levels))
 
 
-def test_oracle_is_the_true_levels(pack):
+def test_oracle_is_the_true_levels_of_what_the_sentence_speaks_of(pack):
     encoder = OracleEncoder(pack)
     for case in pack.cases:
-        np.testing.assert_array_equal(encoder.encode(case, "eval"), encode_levels(case.true_levels))
+        np.testing.assert_array_equal(encoder.encode(case, "eval"), encode_levels(case.expected_levels))
+    # A-E speak of three properties; the scenes F-J of all five.
+    assert sum(level is not None for level in encoder.describe(pack.case("B"), "eval").values()) == 3
+    assert encoder.describe(pack.case("H"), "eval") == pack.case("H").true_levels
+
+
+def test_oracle_and_embedding_see_the_same_in_training(pack):
+    oracle, embedding = OracleEncoder(pack), EmbeddingEncoder(pack)
+    for terrain in pack.training:
+        for properties in [("lateral_friction", "damping", "stiffness"), ("restitution",), PROPERTY_NAMES]:
+            spoken = terrain.spoken_variant(properties)
+            np.testing.assert_array_equal(oracle.encode(spoken, "train"), embedding.encode(spoken, "train"))
 
 
 def test_no_context_is_empty(pack):

@@ -6,13 +6,13 @@ from lancar_bench.registry import PluginError
 from lancar_bench.scenarios import ScenarioError
 
 
-def test_defaults_are_the_papers_matrix():
+def test_defaults_are_the_papers_matrix_with_the_oracle_as_upper_bound():
     config = resolve_run_config()
     assert config.cases == tuple("ABCDEFGHIJ")
-    assert config.methods == ("none", "indexing", "embedding")
+    assert config.methods == ("none", "indexing", "embedding", "oracle")
     assert config.backbones == ("ars", "sac", "td3", "ppo")
     assert config.episodes == 16 and config.seeds == (0,)
-    assert len(train_cells(config)) == 12 and len(eval_cells(config)) == 120
+    assert len(train_cells(config)) == 16 and len(eval_cells(config)) == 160
 
 
 def test_selected_names_keep_their_order():

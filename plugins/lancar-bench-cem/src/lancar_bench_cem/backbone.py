@@ -3,7 +3,8 @@
 Each generation samples ``population`` weight vectors from a diagonal Gaussian, runs one episode
 with each, and refits the Gaussian to the best ``elite_fraction`` of them. All candidates of a
 generation walk the same training terrain from the same reset seed, so they are ranked on equal
-ground; the terrain changes every generation. Observations are normalised by running statistics.
+ground; the terrain changes every generation. Sensor observations are normalised by running
+statistics; the context entries pass as they are (0 or 1), as in the core's backbones.
 """
 
 from __future__ import annotations
@@ -58,7 +59,7 @@ class CEMBackbone(Backbone):
         self.mean: np.ndarray | None = None
         self.std: np.ndarray | None = None
         self.stats: RunningStatistics | None = None
-        self.obs_dim = self.act_dim = 0
+        self.obs_dim = self.act_dim = self.sensor_dim = 0
 
     # ------------------------------------------------------------------ construction
     def build(self, make_env: EnvFactory, n_envs: int, seed: int) -> None:
@@ -71,7 +72,11 @@ class CEMBackbone(Backbone):
         size = self.act_dim * self.inputs
         self.mean = np.zeros(size)
         self.std = np.full(size, float(self.hyperparameters["initial_std"]))
-        self.stats = RunningStatistics(self.obs_dim)
+        try:
+            self.sensor_dim = int(self.env.get_wrapper_attr("sensor_dim"))
+        except AttributeError:  # an env without lancar-bench's context wrapper: all sensors
+            self.sensor_dim = self.obs_dim
+        self.stats = RunningStatistics(self.sensor_dim)
         try:
             self.terrain_ids: list[str | None] = [t.id for t in self.env.get_wrapper_attr("terrains")]
         except AttributeError:  # an env without lancar-bench's context wrapper: one "terrain"
@@ -88,7 +93,7 @@ class CEMBackbone(Backbone):
         """The linear policy's action for one raw observation."""
         x = np.asarray(observation, dtype=np.float64).ravel()
         if self.hyperparameters["normalize_observations"]:
-            x = self.stats.normalise(x)
+            x = np.concatenate([self.stats.normalise(x[: self.sensor_dim]), x[self.sensor_dim :]])
         if self.hyperparameters["with_bias"]:
             x = np.append(x, 1.0)
         action = weights.reshape(self.act_dim, self.inputs) @ x
@@ -132,7 +137,7 @@ class CEMBackbone(Backbone):
             self.mean = elite.mean(axis=0)
             self.std = np.sqrt(elite.var(axis=0) + (float(hp["extra_std"]) * fade) ** 2)
             if hp["normalize_observations"]:
-                self.stats.update(np.concatenate(observed))
+                self.stats.update(np.concatenate(observed)[:, : self.sensor_dim])
             generation += 1
             row = TrainingProgress(steps, episodes, float(returns.mean()), time.perf_counter() - start)
             self.curve.append(row)
@@ -156,7 +161,8 @@ class CEMBackbone(Backbone):
             obs_var=self.stats.var,
             obs_count=np.array(self.stats.count),
         )
-        (folder / SETTINGS_FILE).write_text(json.dumps({"obs_dim": self.obs_dim, "act_dim": self.act_dim}))
+        shapes = {"obs_dim": self.obs_dim, "act_dim": self.act_dim, "sensor_dim": self.sensor_dim}
+        (folder / SETTINGS_FILE).write_text(json.dumps(shapes))
         return [folder / POLICY_FILE, folder / SETTINGS_FILE]
 
     @classmethod
@@ -165,9 +171,11 @@ class CEMBackbone(Backbone):
         backbone = cls(hyperparameters)
         shapes = json.loads((Path(folder) / SETTINGS_FILE).read_text())
         backbone.obs_dim, backbone.act_dim = int(shapes["obs_dim"]), int(shapes["act_dim"])
+        # Agents saved before the context passed unnormalised held statistics for every entry.
+        backbone.sensor_dim = int(shapes.get("sensor_dim", shapes["obs_dim"]))
         with np.load(Path(folder) / POLICY_FILE) as data:
             backbone.mean, backbone.std = data["mean"], data["std"]
-            backbone.stats = RunningStatistics(backbone.obs_dim)
+            backbone.stats = RunningStatistics(backbone.sensor_dim)
             backbone.stats.mean, backbone.stats.var = data["obs_mean"], data["obs_var"]
             backbone.stats.count = float(data["obs_count"])
         return backbone

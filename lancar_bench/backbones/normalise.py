@@ -1,0 +1,38 @@
+"""Observation statistics for the sensor entries only: the context reaches the policy as it is."""
+
+from __future__ import annotations
+
+import numpy as np
+from stable_baselines3.common.running_mean_std import RunningMeanStd
+
+
+class SensorStatistics(RunningMeanStd):
+    """VecNormalize's running mean and variance, with the last ``context`` entries pinned.
+
+    The context entries keep mean 0 and a variance that makes VecNormalize's scaling exactly 1
+    (``var + epsilon == 1``), so a context bit reaches the policy as 0 or 1 in training and in
+    evaluation alike, and the saved ``normaliser.json`` holds those pinned values. Normalised with
+    running statistics instead, a level that training rarely or never showed arrived as +10 (its
+    variance ≈ 0), the largest input the policy ever received.
+    """
+
+    def __init__(self, shape: tuple[int, ...], context: int, epsilon: float = 1e-8) -> None:
+        super().__init__(shape=shape)
+        self.context, self.epsilon = int(context), float(epsilon)
+        self._pin()
+
+    def _pin(self) -> None:
+        if self.context:
+            self.mean[-self.context :] = 0.0
+            self.var[-self.context :] = 1.0 - self.epsilon
+
+    def update_from_moments(self, batch_mean: np.ndarray, batch_var: np.ndarray, batch_count: float) -> None:
+        """Merge a batch's moments (``update`` and ``combine`` come here); the context stays pinned."""
+        super().update_from_moments(batch_mean, batch_var, batch_count)
+        self._pin()
+
+    def copy(self) -> SensorStatistics:
+        """A copy that stays pinned (sb3-contrib's AsyncEval syncs its workers with copies)."""
+        twin = SensorStatistics(self.mean.shape, self.context, self.epsilon)
+        twin.mean, twin.var, twin.count = self.mean.copy(), self.var.copy(), float(self.count)
+        return twin
