@@ -9,6 +9,7 @@ from typing import Annotated, Any, TypeVar
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from lancar_bench import __version__
@@ -36,7 +37,7 @@ def reports_errors(command: F) -> F:
         try:
             return command(*args, **kwargs)
         except LancarError as error:
-            errors.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
+            errors.print(f"[red]error:[/red] {escape(str(error))}", highlight=False, soft_wrap=True)
             raise typer.Exit(USAGE_ERROR) from None
 
     return wrapper  # type: ignore[return-value]
@@ -164,15 +165,17 @@ def translate(
             }
             sys.stdout.write(json.dumps(record) + "\n")
             continue
-        table = Table(title=sentence, title_justify="left", show_lines=False)
+        table = Table(title=escape(sentence), title_justify="left", show_lines=False)
         table.add_column("property")
         table.add_column("level")
         table.add_column("why")
         for prop, level in result.levels.items():
-            table.add_row(prop, level or "[dim]unknown[/dim]", result.rationale.get(prop, ""))
+            table.add_row(
+                prop, escape(level) if level else "[dim]unknown[/dim]", escape(result.rationale.get(prop, ""))
+            )
         console.print(table)
         if result.notice:
-            console.print(f"[yellow]notice:[/yellow] {result.notice}")
+            console.print(f"[yellow]notice:[/yellow] {escape(result.notice)}")
 
 
 @app.command()
@@ -229,7 +232,9 @@ def describe(
             return
         engine = describers[describer]()
         for entry in sampled:
-            console.print(engine.describe(entry.terrain, seed=seed * 1000 + entry.index), highlight=False)
+            console.print(
+                engine.describe(entry.terrain, seed=seed * 1000 + entry.index), markup=False, highlight=False
+            )
         return
     if toml:
         raise LancarError("--toml goes with --sample")
@@ -238,9 +243,11 @@ def describe(
         if terrain:
             raise LancarError("give --terrain values or --level names, not both")
         subject = normalise_levels(parse_assignments(levels, "level setting"))
-        console.print(engine.describe(subject, seed=seed), highlight=False)
+        console.print(engine.describe(subject, seed=seed), markup=False, highlight=False)
         return
-    console.print(engine.describe(parse_terrain_assignments(terrain or []), seed=seed), highlight=False)
+    console.print(
+        engine.describe(parse_terrain_assignments(terrain or []), seed=seed), markup=False, highlight=False
+    )
 
 
 @app.command("list")
@@ -265,11 +272,20 @@ def list_plugins(
         for column in ("name", "distribution", "version", "description"):
             table.add_column(column)
         for plugin in plugins:
-            table.add_row(plugin.name, plugin.distribution, plugin.version, plugin.description)
+            table.add_row(
+                *(
+                    escape(str(v))
+                    for v in (plugin.name, plugin.distribution, plugin.version, plugin.description)
+                )
+            )
         console.print(table)
     for fault in faults:
         kind = KIND_SINGULAR[fault.kind]
-        errors.print(f"[red]broken {kind} {fault.name!r} ({fault.distribution}):[/red] {fault.message}")
+        errors.print(
+            f"[red]broken {kind} {escape(repr(fault.name))} ({escape(fault.distribution)}):[/red] "
+            f"{escape(fault.message)}",
+            soft_wrap=True,
+        )
 
 
 scenarios_app = typer.Typer(help="Scenario packs: list them, or show one's cases.", no_args_is_help=False)
@@ -291,14 +307,20 @@ def scenarios_list(ctx: typer.Context) -> None:
         try:
             pack = load_scenario(info.name)
         except LancarError as error:
-            table.add_row(info.name, info.distribution, "-", "-", f"[red]broken: {error}[/red]")
+            table.add_row(
+                escape(info.name),
+                escape(info.distribution),
+                "-",
+                "-",
+                f"[red]broken: {escape(str(error))}[/red]",
+            )
             continue
         table.add_row(
-            pack.name,
-            f"{info.distribution} {info.version}",
+            escape(pack.name),
+            escape(f"{info.distribution} {info.version}"),
             str(len(pack.training)),
             str(len(pack.cases)),
-            pack.description,
+            escape(pack.description),
         )
     console.print(table)
 
@@ -311,7 +333,7 @@ def scenarios_show(name: Annotated[str, typer.Argument(help="Pack name, e.g. lan
     from lancar_bench.terrain import PROPERTY_NAMES
 
     pack = load_scenario(name)
-    table = Table(title=f"{pack.name}: {pack.description}", show_lines=True)
+    table = Table(title=escape(f"{pack.name}: {pack.description}"), show_lines=True)
     table.add_column("case", max_width=16)
     table.add_column("text", min_width=28, ratio=1)
     table.add_column("true levels (value)", no_wrap=True)
@@ -321,10 +343,15 @@ def scenarios_show(name: Annotated[str, typer.Argument(help="Pack name, e.g. lan
             f"{p}: {truth[p]} ({values[p]:g})" + ("" if p in case.informs else " [dim]unspoken[/dim]")
             for p in PROPERTY_NAMES
         ]
-        table.add_row(f"{case.id} ({case.level})\n{case.name}", case.description, "\n".join(lines))
+        table.add_row(
+            escape(f"{case.id} ({case.level})\n{case.name}"), escape(case.description), "\n".join(lines)
+        )
     console.print(table)
     borrowed = f" (those of {pack.training_from})" if pack.training_from else ""
-    console.print(f"{len(pack.training)} training terrains{borrowed}, sampled with seed {pack.training_seed}")
+    console.print(
+        f"{len(pack.training)} training terrains{borrowed}, sampled with seed {pack.training_seed}",
+        markup=False,
+    )
 
 
 def parse_hyperparameters(items: list[str] | None) -> dict[str, Any]:
@@ -348,7 +375,9 @@ def train(
         str, typer.Option("--method", help="Encoder plugin: none, indexing, embedding, oracle.")
     ],
     out: Annotated[Path, typer.Option("--out", help="Folder for the trained agent (must not exist).")],
-    preset: Annotated[str, typer.Option("--preset", help="Budget: smoke, quick, standard or paper.")] = "quick",
+    preset: Annotated[
+        str, typer.Option("--preset", help="Budget: smoke, quick, standard or paper.")
+    ] = "quick",
     seed: Annotated[int, typer.Option("--seed", help="Training seed.")] = 0,
     scenario: Annotated[str, typer.Option("--scenario", help="Scenario pack.")] = "lancar-paper",
     train_steps: Annotated[
@@ -399,7 +428,9 @@ def train(
 
         run_training(config, out, on_progress=on_progress)
         progress.update(task, completed=config.train_steps)
-    console.print(f"trained {backbone}/{method} ({config.train_steps} steps, preset {preset}) -> {out}")
+    console.print(
+        f"trained {backbone}/{method} ({config.train_steps} steps, preset {preset}) -> {out}", markup=False
+    )
 
 
 def print_paper_table(frame: Any, title: str) -> None:
@@ -438,7 +469,9 @@ def run(
     ] = None,
     seeds: Annotated[int, typer.Option("--seeds", help="Training seeds per (method, backbone).")] = 1,
     episodes: Annotated[int, typer.Option("--episodes", help="Evaluation episodes per cell.")] = 16,
-    preset: Annotated[str, typer.Option("--preset", help="Budget: smoke, quick, standard or paper.")] = "quick",
+    preset: Annotated[
+        str, typer.Option("--preset", help="Budget: smoke, quick, standard or paper.")
+    ] = "quick",
     workers: Annotated[
         int | None, typer.Option("--workers", min=1, help="Worker processes (default: cores).")
     ] = None,
@@ -472,8 +505,6 @@ def run(
     import os
     import time as clock
 
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
     from lancar_bench.executors import check_executor
     from lancar_bench.matrix import eval_cells, resolve_run_config, train_cells
     from lancar_bench.render import render_run
@@ -501,45 +532,50 @@ def run(
     console.print(
         f"{scenario}: {len(config.cases)} cases × {len(config.methods)} methods × {len(config.backbones)} "
         f"backbones × {len(config.seeds)} seeds = {n_agents} agents, {n_cells} evaluation cells of "
-        f"{episodes} episodes; preset {preset}, {workers} workers ({executor}) -> {out}"
+        f"{episodes} episodes; preset {preset}, {workers} workers ({executor}) -> {out}",
+        markup=False,
+        soft_wrap=not console.is_terminal,
     )
-    columns = (
-        TextColumn("[bold]{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("{task.fields[cell]}"),
-        TimeRemainingColumn(),
-    )
-    with Progress(*columns, console=console) as progress:
-        task = progress.add_task("cells", total=None, cell="")
+    from lancar_bench.progress_view import LogProgress, TerminalProgress
 
-        def on_progress(event: str, done: int, total: int, cell: str) -> None:
-            progress.update(task, completed=done, total=total, cell=f"{event} {cell}".strip())
-
+    view = TerminalProgress(console) if console.is_terminal else LogProgress(console, out)
+    with view:
         outcome = run_matrix(
             config,
             out,
             workers,
             resume=resume,
             run_id=f"{scenario}__{stamp}",
-            on_progress=on_progress,
+            on_progress=view.update,
             executor=executor,
             ray_address=ray_address,
             retries=retries,
         )
     if outcome.evaluated or outcome.skipped:
         _, episodes = render_run(out)
-        print_paper_table(episodes, f"{scenario} ({preset})")
+        if console.is_terminal:
+            print_paper_table(episodes, f"{scenario} ({preset})")
+        else:  # a log is not 80 columns of Rich table: the Markdown table, whole
+            console.print((out / "table.md").read_text(), markup=False, highlight=False, soft_wrap=True)
     console.print(
         f"{len(outcome.trained)} agents trained, {len(outcome.evaluated)} cells evaluated, "
-        f"{outcome.skipped} already done, in {outcome.seconds:.0f} s -> {out}"
+        f"{outcome.skipped} already done, in {outcome.seconds:.0f} s -> {out}",
+        markup=False,
+        soft_wrap=True,
     )
     for key, attempts in sorted(outcome.retried.items()):
-        errors.print(f"[yellow]retried:[/yellow] {key}: its worker died {attempts} time(s)", highlight=False)
+        errors.print(
+            f"[yellow]retried:[/yellow] {escape(key)}: its worker died {attempts} time(s)", highlight=False
+        )
     if outcome.failures:
         for key, error in sorted(outcome.failures.items()):
-            errors.print(f"[red]failed:[/red] {key}: {error}", highlight=False, soft_wrap=True)
-        errors.print(f"{len(outcome.failures)} cells failed; rerun with --resume --out {out} to retry them")
+            errors.print(
+                f"[red]failed:[/red] {escape(key)}: {escape(error)}", highlight=False, soft_wrap=True
+            )
+        errors.print(
+            f"{len(outcome.failures)} cells failed; rerun with --resume --out {out} to retry them",
+            markup=False,
+        )
         raise typer.Exit(1)
 
 
@@ -563,13 +599,35 @@ def table(
     if (run_dir is None) == (from_csv is None):
         raise LancarError("give a RUN_DIR or --from-csv FILE (one of them)")
     if run_dir is not None:
+        from lancar_bench.run_status import cost_line
+
         written, episodes = render_run(run_dir)
         print_paper_table(episodes, str(run_dir))
+        console.print(cost_line(run_dir), markup=False, soft_wrap=True)
     else:
         written = render_from_csv(from_csv, out or Path("."))
         print_paper_table(pd.read_csv(from_csv), str(from_csv))
         console.print((out or Path(".")).joinpath("summary.md").read_text(), markup=False, highlight=False)
-    console.print("wrote " + ", ".join(str(p) for p in written))
+    console.print("wrote " + ", ".join(str(p) for p in written), markup=False, soft_wrap=True)
+
+
+@app.command()
+@reports_errors
+def status(
+    run_dir: Annotated[Path, typer.Argument(help="A run folder (it may be running).")],
+    as_json: Annotated[bool, typer.Option("--json", help="One JSON object.")] = False,
+) -> None:
+    """Where a run stands: done, failed and remaining agents and cells, and an ETA (reads only)."""
+    import json
+
+    from lancar_bench.run_status import run_status, status_lines
+
+    state = run_status(run_dir)
+    if as_json:
+        typer.echo(json.dumps(state.as_dict(), indent=2))
+        return
+    for line in status_lines(state):
+        console.print(line, markup=False, highlight=False, soft_wrap=True)
 
 
 if __name__ == "__main__":

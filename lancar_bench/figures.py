@@ -22,8 +22,19 @@ def load_curves(agents_dir: Path) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
 
+def _ordered(values, preferred) -> list[str]:
+    present = set(values)
+    return [v for v in preferred if v in present] + sorted(present - set(preferred))
+
+
 def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
-    """One PNG per (backbone, method) under ``figures/``, and ``training_curves.png`` with them all."""
+    """``training_curves.png`` (a panel per backbone, a line per method) and per-seed figures.
+
+    ``figures/`` gets one PNG per (backbone, method) with a line per seed.
+
+    With several seeds a method's line is the mean over seeds and its band spans ±1 standard
+    deviation over seeds at each logged step.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -34,13 +45,9 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
     out_dir = Path(out_dir)
     (out_dir / "figures").mkdir(parents=True, exist_ok=True)
     written = []
-    backbones = [b for b in BACKBONE_ORDER if b in set(curves.backbone)] + sorted(
-        set(curves.backbone) - set(BACKBONE_ORDER)
-    )
-    methods = [m for m in METHOD_ORDER if m in set(curves.method)] + sorted(
-        set(curves.method) - set(METHOD_ORDER)
-    )
-    figure, axes = plt.subplots(1, len(backbones), figsize=(4 * len(backbones), 3.2), squeeze=False)
+    backbones = _ordered(curves.backbone, BACKBONE_ORDER)
+    methods = _ordered(curves.method, METHOD_ORDER)
+    figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
     for column, backbone in enumerate(backbones):
         ax = axes[0][column]
         for method in methods:
@@ -49,29 +56,97 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
             )
             if part.empty:
                 continue
-            for seed, run in part.groupby("seed"):
-                label = METHOD_LABELS.get(method, method) if seed == part.seed.min() else None
-                ax.plot(run.step, run.mean_episode_reward, label=label, linewidth=1.2)
-            single, single_ax = plt.subplots(figsize=(5, 3.2))
-            for seed, run in part.groupby("seed"):
-                single_ax.plot(run.step, run.mean_episode_reward, label=f"seed {seed}")
-            single_ax.set(
-                title=f"{backbone.upper()} / {METHOD_LABELS.get(method, method)}",
-                xlabel="environment steps",
-                ylabel="mean episode reward",
-            )
-            single_ax.legend(fontsize=7)
-            single.tight_layout()
-            path = out_dir / "figures" / f"training_curve__{backbone}__{method}.png"
-            single.savefig(path, dpi=110)
-            plt.close(single)
-            written.append(path)
+            by_step = part.groupby("step")["mean_episode_reward"]
+            mean, spread = by_step.mean(), by_step.std().fillna(0.0)
+            seeds = part.seed.nunique()
+            label = METHOD_LABELS.get(method, method) + (f" ({seeds} seeds)" if seeds > 1 else "")
+            (line,) = ax.plot(mean.index, mean.to_numpy(), label=label, linewidth=1.4)
+            if seeds > 1:
+                ax.fill_between(
+                    mean.index,
+                    (mean - spread).to_numpy(),
+                    (mean + spread).to_numpy(),
+                    color=line.get_color(),
+                    alpha=0.2,
+                )
+            written.append(_per_seed_figure(plt, part, backbone, method, out_dir))
         ax.set(title=backbone.upper(), xlabel="environment steps")
         if column == 0:
             ax.set_ylabel("mean episode reward")
         ax.legend(fontsize=7)
+    if curves.seed.nunique() > 1:
+        figure.suptitle("mean over seeds, band ±1 std", fontsize=8)
     figure.tight_layout()
     combined = out_dir / "training_curves.png"
     figure.savefig(combined, dpi=110)
     plt.close(figure)
     return [combined, *written]
+
+
+def _per_seed_figure(plt, part: pd.DataFrame, backbone: str, method: str, out_dir: Path) -> Path:
+    single, single_ax = plt.subplots(figsize=(5, 3.2))
+    for seed, run in part.groupby("seed"):
+        single_ax.plot(run.step, run.mean_episode_reward, label=f"seed {seed}")
+    single_ax.set(
+        title=f"{backbone.upper()} / {METHOD_LABELS.get(method, method)}",
+        xlabel="environment steps",
+        ylabel="mean episode reward",
+    )
+    single_ax.legend(fontsize=7)
+    single.tight_layout()
+    path = out_dir / "figures" / f"training_curve__{backbone}__{method}.png"
+    single.savefig(path, dpi=110)
+    plt.close(single)
+    return path
+
+
+def plot_aggregates(episodes: pd.DataFrame, out_dir: Path) -> list[Path]:
+    """``aggregates.png``: each method's aggregate score per context level with its 95% interval.
+
+    One panel per backbone; intervals from the stratified bootstrap over training seeds
+    (:mod:`lancar_bench.statistics`).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from lancar_bench.report import LEVEL_LABELS, normalise_results
+    from lancar_bench.statistics import aggregate_interval, aggregate_score, score_matrix
+
+    if episodes.empty or "seed" not in episodes.columns:
+        return []
+    data = normalise_results(episodes)
+    backbones = _ordered(data.backbone, BACKBONE_ORDER)
+    methods = _ordered(data.method, METHOD_ORDER)
+    levels = _ordered(data.context_level, ("low", "high"))
+    figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
+    for column, backbone in enumerate(backbones):
+        ax = axes[0][column]
+        for offset, level in enumerate(levels):
+            cases = sorted(data[data.context_level == level].case.unique())
+            xs, ys, errors = [], [], [[], []]
+            for index, method in enumerate(methods):
+                scores = score_matrix(data, method, backbone, cases)
+                if scores is None:
+                    continue
+                value = aggregate_score(scores)
+                low, high = aggregate_interval(scores) or (value, value)
+                xs.append(index + (offset - (len(levels) - 1) / 2) * 0.2)
+                ys.append(value)
+                errors[0].append(value - low)
+                errors[1].append(high - value)
+            ax.errorbar(xs, ys, yerr=errors, fmt="o", capsize=3, label=LEVEL_LABELS.get(level, level))
+        ax.set_xticks(
+            range(len(methods)), [METHOD_LABELS.get(m, m) for m in methods], rotation=20, fontsize=7
+        )
+        ax.set(title=backbone.upper(), ylabel="aggregate score (mean reward)" if column == 0 else None)
+        ax.legend(fontsize=7)
+    figure.suptitle(
+        f"mean over cases and {data.seed.nunique()} seed(s); bars: 95% stratified bootstrap CI", fontsize=8
+    )
+    figure.tight_layout()
+    path = Path(out_dir) / "aggregates.png"
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return [path]

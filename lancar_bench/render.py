@@ -7,18 +7,18 @@ from pathlib import Path
 import pandas as pd
 
 from lancar_bench.errors import LancarError
-from lancar_bench.figures import load_curves, plot_training_curves
+from lancar_bench.figures import load_curves, plot_aggregates, plot_training_curves
 from lancar_bench.report import normalise_results, summary_markdown, to_latex, to_markdown
 from lancar_bench.store import RunStore, write_text_atomic
 
 
-def write_tables(frame: pd.DataFrame, out_dir: Path) -> list[Path]:
-    """``table.tex``, ``table.md`` and ``summary.md`` for a results table."""
+def write_tables(frame: pd.DataFrame, out_dir: Path, curves: pd.DataFrame | None = None) -> list[Path]:
+    """``table.tex``, ``table.md`` and ``summary.md`` for a results table (and its training curves)."""
     out_dir = Path(out_dir)
     outputs = {
         "table.tex": to_latex(frame),
         "table.md": to_markdown(frame),
-        "summary.md": summary_markdown(frame),
+        "summary.md": summary_markdown(frame, curves),
     }
     for name, text in outputs.items():
         write_text_atomic(out_dir / name, text)
@@ -30,8 +30,10 @@ def render_run(root: Path) -> tuple[list[Path], pd.DataFrame]:
     store = RunStore(Path(root))
     store.read_record()
     episodes = store.write_episodes()
-    written = [store.root / "episodes.csv", *write_tables(episodes, store.root)]
-    written += plot_training_curves(load_curves(store.agents), store.root)
+    curves = load_curves(store.agents)
+    written = [store.root / "episodes.csv", *write_tables(episodes, store.root, curves)]
+    written += plot_training_curves(curves, store.root)
+    written += plot_aggregates(episodes, store.root)
     return written, episodes
 
 

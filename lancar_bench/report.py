@@ -34,7 +34,15 @@ METHOD_LABELS = {
 METHOD_ORDER = ("none", "indexing", "embedding", "oracle")
 BACKBONE_ORDER = ("ars", "sac", "td3", "ppo")
 LEVEL_LABELS = {"low": "Low-Level Context", "high": "High-Level Context"}
-COMPARISONS = (("embedding", "none"), ("embedding", "indexing"), ("indexing", "none"))
+COMPARISONS = (
+    ("embedding", "none"),
+    ("embedding", "indexing"),
+    ("indexing", "none"),
+    ("oracle", "none"),
+    ("embedding", "oracle"),
+)
+"""The paper's three comparisons, then the oracle's headroom over No-Context and the cost of
+translation (Embedding against the perfect translator)."""
 BOOTSTRAP_REPS = 10_000
 BOOTSTRAP_SEED = 0
 
@@ -301,11 +309,18 @@ def comparisons(frame: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def summary_markdown(frame: pd.DataFrame) -> str:
-    """``summary.md``: the comparisons as the paper states them, one table per context level."""
+def summary_markdown(frame: pd.DataFrame, curves: pd.DataFrame | None = None) -> str:
+    """``summary.md``: the comparisons as the paper states them, then with intervals over seeds.
+
+    With episode rows from several training seeds, every comparison gets the difference of
+    aggregates with its 95% stratified-bootstrap interval, the relative difference and P(X > Y)
+    (:mod:`lancar_bench.statistics`), and a sentence saying whether the methods can be told apart
+    at this budget. ``curves`` (the agents' training curves) adds how much the last fifth of
+    training gained.
+    """
     table = comparisons(frame)
     if table.empty:
-        return "# Summary\n\nNo pair of the methods none, indexing and embedding to compare.\n"
+        return "# Summary\n\nNo pair of the methods none, indexing, embedding and oracle to compare.\n"
     lines = [
         "# Summary",
         "",
@@ -327,4 +342,130 @@ def summary_markdown(frame: pd.DataFrame) -> str:
                 f"| {row.backbone.upper()} | {row.comparison} | {row.mean_a:.1f} | {row.mean_b:.1f} | "
                 f"{row.relative_difference_percent:+.1f}% |"
             )
+    lines += _interval_sections(frame)
+    if curves is not None and not curves.empty:
+        lines += _plateau_section(curves)
     return "\n".join(lines) + "\n"
+
+
+def _fmt_interval(values: tuple[float, float] | None, digits: int = 1, suffix: str = "") -> str:
+    if values is None:
+        return "–"
+    return f"[{values[0]:+.{digits}f}{suffix}, {values[1]:+.{digits}f}{suffix}]"
+
+
+def _interval_sections(frame: pd.DataFrame) -> list[str]:
+    """The comparisons over training seeds with intervals (episode rows with a seed column only)."""
+    from lancar_bench.statistics import aggregate_interval, aggregate_score, compare, score_matrix
+
+    if "reward" not in frame.columns or "seed" not in frame.columns:
+        return []
+    data = normalise_results(frame)
+    if data["seed"].nunique() < 2:
+        return ["", "One training seed: no intervals. Run with `--seeds 5` to tell methods from seed noise."]
+    groups = [(level, members) for level, members in _level_cases(data)]
+    lines = [
+        "",
+        "# Over training seeds",
+        "",
+        "Score: a training seed's mean episodic reward on a case. Aggregate: the mean over the level's",
+        "cases of the mean over seeds. Intervals: 95% stratified bootstrap (seeds resampled within",
+        "each case, the same draw for both methods of a comparison, 5000 replicates, seeded).",
+        "P(A > B): the chance that a seed of A scores above a seed of B on a case, averaged over",
+        "cases (rliable's probability of improvement). Definitions: lancar_bench/statistics.py.",
+    ]
+    methods = _ordered(data["method"], METHOD_ORDER)
+    for backbone in _ordered(data["backbone"], BACKBONE_ORDER):
+        for level, cases in groups:
+            matrices = {m: score_matrix(data, m, backbone, cases) for m in methods}
+            present = {m: v for m, v in matrices.items() if v is not None}
+            if not present:
+                continue
+            title = LEVEL_LABELS.get(level, "All cases")
+            lines += [
+                "",
+                f"## {backbone.upper()}, {title} ({', '.join(cases)})",
+                "",
+                "| Method | seeds | aggregate | 95% CI |",
+                "|---|---|---|---|",
+            ]
+            for method, scores in present.items():
+                lines.append(
+                    f"| {METHOD_LABELS.get(method, method)} | {scores.shape[1]} | "
+                    f"{aggregate_score(scores):.1f} | {_fmt_interval(aggregate_interval(scores))} |"
+                )
+            rows, sentences = [], []
+            for a, b in COMPARISONS:
+                if a not in present or b not in present:
+                    continue
+                result = compare(present[a], present[b], (a, b, backbone, tuple(cases)))
+                label = f"{METHOD_LABELS.get(a, a)} vs {METHOD_LABELS.get(b, b)}"
+                rows.append(
+                    f"| {label} | {result.difference:+.1f} | {_fmt_interval(result.difference_ci)} | "
+                    f"{result.relative_percent:+.1f}% | {_fmt_interval(result.relative_ci, suffix='%')} | "
+                    f"{result.improvement_probability:.2f} | {_fmt_interval(result.improvement_ci, 2)} |"
+                )
+                sentences.append(_verdict(label, result))
+            if rows:
+                lines += [
+                    "",
+                    "| Comparison (A vs B) | A − B | 95% CI | relative | 95% CI | P(A > B) | 95% CI |",
+                    "|---|---|---|---|---|---|---|",
+                    *rows,
+                    "",
+                    *[f"- {sentence}" for sentence in sentences],
+                ]
+    return lines
+
+
+def _verdict(label: str, result) -> str:
+    """One sentence per comparison: better, worse, or not distinguishable at this budget."""
+    if result.distinguishable is None:
+        return f"{label}: {result.relative_percent:+.1f}% (one seed, no interval)."
+    ci = _fmt_interval(result.relative_ci, suffix="%")
+    if not result.distinguishable:
+        return (
+            f"{label}: {result.relative_percent:+.1f}% {ci}; the interval of the difference covers 0, so the "
+            "methods are not distinguishable at this budget."
+        )
+    direction = "better" if result.difference > 0 else "worse"
+    return (
+        f"{label}: {result.relative_percent:+.1f}% {ci}; A is {direction} than B, the interval excludes 0 "
+        f"(P(A > B) = {result.improvement_probability:.2f})."
+    )
+
+
+def _level_cases(data: pd.DataFrame) -> list[tuple[str, list[str]]]:
+    levels = data.drop_duplicates("case").set_index("case")["context_level"].to_dict()
+    groups = []
+    for level in _ordered(list(levels.values()), ("low", "high")):
+        groups.append((level, sorted(c for c, lvl in levels.items() if lvl == level)))
+    return groups
+
+
+def _plateau_section(curves: pd.DataFrame) -> list[str]:
+    """How much each (backbone, method)'s mean training curve gained in its last fifth."""
+    from lancar_bench.statistics import last_fifth_gain
+
+    lines = [
+        "",
+        "# Training",
+        "",
+        "Gain of the mean training curve (over seeds) in the last fifth of training: the mean reward",
+        "over the last tenth of the steps against the tenth ending at 80%. Under 2% is a plateau.",
+        "",
+        "| Backbone | Method | seeds | last-fifth gain |",
+        "|---|---|---|---|",
+    ]
+    for backbone in _ordered(curves["backbone"], BACKBONE_ORDER):
+        for method in _ordered(curves["method"], METHOD_ORDER):
+            part = curves[(curves.backbone == backbone) & (curves.method == method)]
+            if part.empty:
+                continue
+            gain = last_fifth_gain(part)
+            shown = "–" if gain is None else f"{gain:+.1f}%"
+            lines.append(
+                f"| {backbone.upper()} | {METHOD_LABELS.get(method, method)} | "
+                f"{part.seed.nunique()} | {shown} |"
+            )
+    return lines

@@ -20,9 +20,19 @@ from typing import Any
 
 from lancar_bench.executors import Executor, Finished, Task, make_executor
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell, eval_cells, train_cells
+from lancar_bench.run_lock import RunLock
 from lancar_bench.store import RunStore, read_folder, run_record, write_folder
+from lancar_bench.timing import timing_record
 
 DEFAULT_RETRIES = 2
+
+
+@dataclass(frozen=True)
+class Timed:
+    """What a task made, and how long it took where: ``wall_seconds, env_steps, steps_per_second, host``."""
+
+    value: Any
+    timing: dict[str, Any]
 
 
 def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
@@ -43,24 +53,27 @@ def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
     )
 
 
-def train_task(config: RunConfig, cell: TrainCell) -> dict[str, bytes]:
-    """Worker: train one agent; return its folder's files."""
-    from lancar_bench.training import train
+def train_task(config: RunConfig, cell: TrainCell) -> Timed:
+    """Worker: train one agent; return its folder's files (its config.json records the timing)."""
+    import json
+
+    from lancar_bench.training import CONFIG_FILE, train
 
     with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
         folder = train(training_config_for(config, cell), Path(scratch) / cell.key)
-        return read_folder(folder)
+        timing = json.loads((folder / CONFIG_FILE).read_text()).get("timing", {})
+        return Timed(read_folder(folder), timing)
 
 
-def eval_task(
-    config: RunConfig, cell: EvalCell, run_id: str, agent_files: dict[str, bytes]
-) -> list[dict[str, Any]]:
+def eval_task(config: RunConfig, cell: EvalCell, run_id: str, agent_files: dict[str, bytes]) -> Timed:
     """Worker: evaluate one agent (given as its files) on one case; return the cell's episodes."""
     from lancar_bench.training import load_agent
 
+    start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
         agent, training = load_agent(write_folder(Path(scratch) / cell.agent.key, agent_files))
-        return evaluate_cell(config, cell, run_id, agent, training)
+        rows = evaluate_cell(config, cell, run_id, agent, training)
+    return Timed(rows, timing_record(time.perf_counter() - start, sum(int(r["steps"]) for r in rows)))
 
 
 def evaluate_cell(
@@ -121,7 +134,8 @@ class RunOutcome:
     seconds: float = 0.0
 
 
-ProgressHook = Callable[[str, int, int, str], None]  # (event, done, total, cell)
+ProgressHook = Callable[[str, int, int, str, float | None], None]
+"""(event, done, total, cell key or message, the finished task's wall seconds or None)."""
 
 
 def run_matrix(
@@ -137,17 +151,18 @@ def run_matrix(
 ) -> RunOutcome:
     """Run (or resume) the matrix into ``out``; failed cells are reported, not raised."""
     store = RunStore(out)
-    run_id = run_id or Path(out).name
-    if resume and (Path(out) / "config.json").is_file():
-        run_id = store.read_record().get("run_id", run_id)
     chosen = make_executor(executor, workers, Path(out), ray_address)  # checks the names first
-    resuming = store.check(config, resume)
-    if resuming:
-        store.clean_partials()
-    with chosen:  # an executor that fails to start leaves no config.json behind
-        if not resuming:
-            store.begin(run_record(config, workers, run_id))
-        return MatrixRun(config, store, run_id, chosen, retries, on_progress).run()
+    with RunLock(Path(out)):  # one process per run folder; a second one is refused here
+        run_id = run_id or Path(out).name
+        if resume and (Path(out) / "config.json").is_file():
+            run_id = store.read_record().get("run_id", run_id)
+        resuming = store.check(config, resume)
+        if resuming:
+            store.clean_partials()
+        with chosen:  # an executor that fails to start leaves no config.json behind
+            if not resuming:
+                store.begin(run_record(config, workers, run_id, executor))
+            return MatrixRun(config, store, run_id, chosen, retries, on_progress).run()
 
 
 class MatrixRun:
@@ -164,7 +179,7 @@ class MatrixRun:
     ) -> None:
         self.config, self.store, self.run_id = config, store, run_id
         self.executor, self.retries = executor, max(0, int(retries))
-        self.notify = on_progress or (lambda *args: None)
+        self.notify: ProgressHook = on_progress or (lambda *args: None)
         self.outcome = RunOutcome()
         self.attempts: dict[str, int] = {}
         self.cells: dict[str, TrainCell | EvalCell] = {}
@@ -187,10 +202,11 @@ class MatrixRun:
         for agent in agents:
             if self.store.agent_done(agent) and agent.key in self.waiting:
                 self.submit_evaluations(agent, read_folder(self.store.agent_dir(agent)))
-        self.notify("start", self.done, self.total, "")
+        self.notify("start", self.done, self.total, "", None)
         while self.executor.pending:
             for finished in self.executor.wait():
                 self.collect(finished)
+        self.store.record_failures(self.outcome.failures)
         self.outcome.seconds = time.perf_counter() - start
         return self.outcome
 
@@ -215,10 +231,11 @@ class MatrixRun:
         kind = task.key.split(":", 1)[0]
         if finished.worker_died and self.attempts[task.key] <= self.retries:
             self.outcome.retried[cell.key] = self.attempts[task.key]
-            self.notify("retry", self.done, self.total, f"{cell.key} ({finished.error})")
+            self.notify("retry", self.done, self.total, f"{cell.key} ({finished.error})", None)
             self.submit(task, cell)
             return
         self.done += 1
+        seconds = None
         if not finished.ok:
             tries = self.attempts[task.key]
             suffix = f" (after {tries} attempts)" if tries > 1 else ""
@@ -227,11 +244,17 @@ class MatrixRun:
                 for orphan in self.waiting.pop(cell.key, []):
                     self.outcome.failures[orphan.key] = f"not evaluated: agent {cell.key} failed to train"
                     self.done += 1
+            self.store.record_failures(self.outcome.failures)
+            kind = "failed"
         elif isinstance(cell, TrainCell):
-            self.store.commit_agent(cell, finished.value)
+            result: Timed = finished.value
+            self.store.commit_agent(cell, result.value)
             self.outcome.trained.append(cell.key)
-            self.submit_evaluations(cell, finished.value)
+            seconds = result.timing.get("wall_seconds")
+            self.submit_evaluations(cell, result.value)
         else:
-            self.store.commit_cell(cell, finished.value)
+            result = finished.value
+            self.store.commit_cell(cell, result.value, result.timing)
             self.outcome.evaluated.append(cell.key)
-        self.notify(kind, self.done, self.total, cell.key)
+            seconds = result.timing.get("wall_seconds")
+        self.notify(kind, self.done, self.total, cell.key, seconds)

@@ -2,9 +2,13 @@
 
 ::
 
-    <out>/config.json                  resolved configuration, its hash, versions, git revision, seeds
-    <out>/agents/<method>__<backbone>__s<seed>/   one trained agent (model, curve, config)
+    <out>/config.json                  resolved configuration, its hash, versions, git revision, seeds,
+                                       host CPUs, executor and workers
+    <out>/.lock                        held by the run's process while it runs (lancar_bench.run_lock)
+    <out>/agents/<method>__<backbone>__s<seed>/   one trained agent (model, curve, config with timing)
     <out>/cells/<case>__<method>__<backbone>__s<seed>.csv   the episodes of one evaluation cell
+    <out>/cells/<...>.timing.json      that cell's wall time, env steps/s and host
+    <out>/failed.json                  the tasks that failed in the last pass, with their errors
     <out>/episodes.csv (+ .parquet)    every episode, one row each
     <out>/table.tex, table.md, summary.md, training_curves.png, figures/
 
@@ -29,9 +33,14 @@ import pandas as pd
 
 from lancar_bench.errors import LancarError
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell
+from lancar_bench.timing import host_description
 
 CONFIG_FILE = "config.json"
 EPISODES_FILE = "episodes.csv"
+FAILED_FILE = "failed.json"
+TIMING_SUFFIX = ".timing.json"
+HIDDEN_OK = (".lock",)
+"""Entries a new run's folder may already hold (the lock is taken before the folder is checked)."""
 EPISODE_COLUMNS = (
     "run_id",
     "scenario",
@@ -126,6 +135,11 @@ def write_folder(folder: Path, files: dict[str, bytes]) -> Path:
     return folder
 
 
+def config_from_record(record: dict[str, Any]) -> RunConfig:
+    """The :class:`RunConfig` a saved ``config.json`` holds."""
+    return RunConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in record["config"].items()})
+
+
 class RunStore:
     """The folder of one run."""
 
@@ -146,12 +160,7 @@ class RunStore:
                 raise LancarError(
                     f"{self.root} already holds a run; use --resume to continue it, or a new --out"
                 )
-            saved = RunConfig(
-                **{
-                    k: tuple(v) if isinstance(v, list) else v
-                    for k, v in json.loads(existing.read_text())["config"].items()
-                }
-            )
+            saved = config_from_record(json.loads(existing.read_text()))
             if saved.config_hash != config.config_hash:
                 raise LancarError(
                     f"cannot resume {self.root}: it was made with a different configuration ("
@@ -159,7 +168,7 @@ class RunStore:
                     + ")"
                 )
             return True
-        if self.root.exists() and any(self.root.iterdir()) and not resume:
+        if self.root.exists() and any(p.name not in HIDDEN_OK for p in self.root.iterdir()) and not resume:
             raise LancarError(f"{self.root} exists and is not empty; choose a new --out")
         return False
 
@@ -210,10 +219,31 @@ class RunStore:
         """Whether the evaluation cell is committed."""
         return self.cell_path(cell).is_file()
 
-    def commit_cell(self, cell: EvalCell, rows: list[dict[str, Any]]) -> None:
-        """Write one evaluation cell atomically."""
+    def commit_cell(
+        self, cell: EvalCell, rows: list[dict[str, Any]], timing: dict[str, Any] | None = None
+    ) -> None:
+        """Write one evaluation cell atomically (its timing first: the CSV marks the cell done)."""
+        if timing is not None:
+            write_text_atomic(self.cell_timing_path(cell), json.dumps(timing, indent=2))
         frame = pd.DataFrame(rows, columns=list(EPISODE_COLUMNS))
         write_text_atomic(self.cell_path(cell), frame.to_csv(index=False))
+
+    def cell_timing_path(self, cell: EvalCell) -> Path:
+        """The timing record of one evaluation cell."""
+        return self.cells / f"{cell.key}{TIMING_SUFFIX}"
+
+    def record_failures(self, failures: dict[str, str]) -> None:
+        """``failed.json``: the tasks that failed in this pass (removed when none did)."""
+        path = self.root / FAILED_FILE
+        if failures:
+            write_text_atomic(path, json.dumps(dict(sorted(failures.items())), indent=2))
+        else:
+            path.unlink(missing_ok=True)
+
+    def read_failures(self) -> dict[str, str]:
+        """What ``failed.json`` holds (empty without one)."""
+        path = self.root / FAILED_FILE
+        return json.loads(path.read_text()) if path.is_file() else {}
 
     # ------------------------------------------------------------------ results
     def episodes(self) -> pd.DataFrame:
@@ -240,8 +270,8 @@ class RunStore:
         return frame
 
 
-def run_record(config: RunConfig, workers: int, run_id: str) -> dict[str, Any]:
-    """What ``config.json`` holds: the configuration, its hash, and what produced it."""
+def run_record(config: RunConfig, workers: int, run_id: str, executor: str = "local") -> dict[str, Any]:
+    """What ``config.json`` holds: the configuration, its hash, and what produced it (and where)."""
     from lancar_bench.evaluation import evaluation_seeds
     from lancar_bench.language.llm_client import default_cache_dir
     from lancar_bench.training import PRESETS, package_versions
@@ -259,6 +289,8 @@ def run_record(config: RunConfig, workers: int, run_id: str) -> dict[str, Any]:
             "cache": str(default_cache_dir()) if config.translator == "llm" else None,
         },
         "workers": workers,
+        "executor": executor,
+        "host": host_description(),
         "git_revision": git_revision(),
         "versions": package_versions(),
     }

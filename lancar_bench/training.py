@@ -13,6 +13,7 @@ from __future__ import annotations
 import csv
 import json
 import platform
+import time
 import tomllib
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
@@ -23,6 +24,7 @@ from typing import Any
 import gymnasium as gym
 
 from lancar_bench.errors import LancarError
+from lancar_bench.timing import timing_record
 
 CONFIG_FILE = "config.json"
 CURVE_FILE = "training_curve.csv"
@@ -196,14 +198,18 @@ def train(config: TrainingConfig, out: Path, on_progress: Any = None, log_every:
     backbone = build_backbone(config)
     try:
         with atomic_folder(out) as partial:
+            start = time.perf_counter()
             backbone.build(TrainingEnvFactory(config, backbone.terrain_selector), config.n_envs, config.seed)
             every = log_every or max(config.train_steps // 100, config.episode_steps)
             backbone.learn(config.train_steps, on_progress=on_progress, log_every=every)
+            seconds = time.perf_counter() - start
             backbone.save(partial)
             write_curve(partial / CURVE_FILE, backbone.curve)
+            steps = backbone.curve[-1].steps if backbone.curve else config.train_steps
             record = {
                 "config": config.as_dict(),
                 "versions": package_versions(),
+                "timing": timing_record(seconds, steps),
                 "files": sorted(p.name for p in partial.iterdir()) + [CONFIG_FILE],
             }
             (partial / CONFIG_FILE).write_text(json.dumps(record, indent=2))

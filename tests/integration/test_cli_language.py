@@ -1,6 +1,8 @@
 """End-to-end: ``lancar-bench translate``, ``describe`` and ``scenarios`` as a user runs them."""
 
 import json
+import tomllib
+from importlib import resources
 
 
 def test_translate_json_has_exactly_the_contract_keys(cli):
@@ -84,6 +86,18 @@ def test_describe_given_levels_sampled_terrains_and_pack_toml(cli):
     toml = cli("describe", "--sample", "8", "--seed", "2024", "--toml")
     assert toml.returncode == 0 and toml.stdout.count("[[training.terrains]]") == 8
     assert cli("describe", "--level", "damping=wet").returncode == 2
+
+
+def test_describe_toml_regenerates_the_paper_packs_training_section_exactly(cli):
+    """Printed without a terminal (80 columns), the section must still be valid TOML, unwrapped."""
+    result = cli("describe", "--sample", "8", "--seed", "2024", "--toml", "--spoken", "3,4,5")
+    assert result.returncode == 0, result.stderr
+    shipped = tomllib.loads((resources.files("lancar_bench.packs") / "lancar-paper.toml").read_text())
+    assert tomllib.loads(result.stdout)["training"] == shipped["training"]
+    bad = cli("describe", "--sample", "8", "--toml", "--spoken", "3,9")
+    assert (
+        bad.returncode == 2 and "--spoken" in bad.stderr and "from 1 to 5" in bad.stderr and bad.stdout == ""
+    )
 
 
 def test_scenarios_lists_and_shows_the_paper_pack(cli):

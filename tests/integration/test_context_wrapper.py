@@ -69,7 +69,11 @@ def test_unknown_terrain_id_names_the_valid_ones(pack):
 def test_a_reset_without_a_step_keeps_the_terrain_it_chose(pack, selector):
     """sb3-contrib's ARS resets after the VecEnv's auto-reset: the unwalked episode is not skipped."""
     env = ContextObservationWrapper(
-        gym.make(lancar_bench.ENV_ID).unwrapped, load_encoder("indexing", pack), pack.training, "train", selector
+        gym.make(lancar_bench.ENV_ID).unwrapped,
+        load_encoder("indexing", pack),
+        pack.training,
+        "train",
+        selector,
     )
     try:
         walked = [env.reset(seed=1)[1]["terrain_id"]]

@@ -1,9 +1,11 @@
 import copy
 import tomllib
+from collections import Counter
 from importlib import resources
 
 import pytest
 
+from lancar_bench.context import LEVELS, value_to_level
 from lancar_bench.registry import load_scenario
 from lancar_bench.scenarios import ScenarioError, parse_pack, sample_training_terrains
 from lancar_bench.terrain import PROPERTY_NAMES
@@ -122,3 +124,53 @@ def test_borrowing_from_an_unknown_pack_or_from_itself_or_with_terrains_is_refus
     table["training"]["from"] = "lancar-paper"
     with pytest.raises(ScenarioError, match="training.terrains must be left out"):
         parse_pack(table, source="both.toml")
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2024, 99])
+def test_the_stratified_draw_covers_every_level_of_every_property(seed):
+    terrains = sample_training_terrains(seed, 8)
+    for prop in PROPERTY_NAMES:
+        levels = Counter(value_to_level(prop, getattr(t.terrain, prop)) for t in terrains)
+        assert set(levels) == set(LEVELS), (seed, prop, levels)
+        assert max(levels.values()) <= 2  # each level once before any is taken twice
+    assert sample_training_terrains(seed, 8) == terrains  # seeded
+
+
+def test_the_paper_packs_training_terrains_cover_every_level_and_speak_of_three_to_five():
+    pack = load_scenario("lancar-paper")
+    for prop in PROPERTY_NAMES:
+        assert {t.true_levels[prop] for t in pack.training} == set(LEVELS), prop
+    assert pack.training_spoken == (3, 4, 5)
+    assert {len(c.informs) for c in pack.cases if c.level == "low"} == {3}
+
+
+def test_a_spoken_variant_names_only_its_properties_truthfully():
+    pack = load_scenario("lancar-paper")
+    terrain = pack.training[2]
+    variant = terrain.spoken_variant(("damping", "lateral_friction"))
+    assert variant.informs == ("lateral_friction", "damping")
+    assert variant.expected_levels["restitution"] is None
+    assert variant.description == terrain.spoken_variant(("lateral_friction", "damping")).description
+    assert "friction" in variant.description and "damping" in variant.description
+    assert "restitution" not in variant.description and "stiffness" not in variant.description
+    assert terrain.spoken_variant(PROPERTY_NAMES).description == terrain.description
+
+
+@pytest.mark.parametrize("spoken", [[], [0], [6], ["3"], [True], 3.5])
+def test_a_bad_spoken_setting_names_the_field_and_the_valid_counts(spoken):
+    data = {
+        "name": "p",
+        "training": {"spoken": spoken},
+        "cases": [
+            {
+                "id": "A",
+                "level": "low",
+                "text": "t",
+                "terrain": dict.fromkeys(PROPERTY_NAMES, 0.1) | {"rolling_friction": 3e4},
+            }
+        ],
+    }
+    with pytest.raises(
+        ScenarioError, match="training.spoken must be a non-empty list of property counts from 1 to 5"
+    ):
+        parse_pack(data, source="p.toml")

@@ -1,0 +1,150 @@
+"""How much could a perfect context gain? ARS specialists, each trained on one case's ground, against
+the generalist trained on all training terrains, evaluated on the same case with the same seeds.
+
+Usage::
+
+    python benchmarks/context_headroom.py [--cases B,H,I] [--preset standard] [--seeds 0]
+                                          [--generalist-run results/reference] [--workers 2]
+
+A specialist is a No-Context ARS agent whose every training episode walks the case's own terrain:
+it needs no context because it only ever meets one ground, so it bounds what knowing the ground
+can give a policy of this class at this budget. The generalist is the No-Context ARS agent of the
+run given by ``--generalist-run`` (its episodes.csv, every seed), or, without it, trained here on the
+pack's training terrains with ``--seeds``. Both get the preset's budget and are evaluated on the
+case with the run's 16 fixed evaluation seeds. Headroom = (specialist − generalist) / |generalist|.
+The last line reads ``headroom=<percent over the cases' mean>``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import statistics
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import pandas as pd
+
+from lancar_bench.evaluation import EVALUATION_SEED_BASE, evaluate
+from lancar_bench.registry import load_scenario
+from lancar_bench.training import TrainingEnvFactory, build_backbone, resolve_config
+
+
+def specialist_factory(scenario: str, case_id: str, episode_steps: int):
+    """``make_env(rank)`` for training on one case's terrain only (picklable)."""
+    return _SpecialistFactory(scenario, case_id, episode_steps)
+
+
+class _SpecialistFactory:
+    def __init__(self, scenario: str, case_id: str, episode_steps: int) -> None:
+        self.scenario, self.case_id, self.episode_steps = scenario, case_id, episode_steps
+
+    def __call__(self, rank: int):
+        def build():
+            from stable_baselines3.common.monitor import Monitor
+
+            from lancar_bench.encoders.wrapper import make_context_env
+
+            pack = load_scenario(self.scenario)
+            ground = replace(pack.case(self.case_id), index=0, id=f"specialist-{self.case_id}")
+            env = make_context_env(pack, "none", [ground], "train", self.episode_steps, selector="cycle")
+            return Monitor(env)
+
+        return build
+
+
+def train_and_evaluate(
+    task: tuple[str, str, str, int, int, tuple[str, ...]],
+) -> tuple[str, int, dict[str, float], float]:
+    """Train one agent (a specialist on its one case, or the generalist) and evaluate it on its cases."""
+    kind, scenario, preset, seed, episodes, case_ids = task
+    config = resolve_config("ars", "none", preset=preset, seed=seed, scenario=scenario)
+    pack = load_scenario(scenario)
+    backbone = build_backbone(config)
+    start = time.perf_counter()
+    try:
+        factory = (
+            specialist_factory(scenario, case_ids[0], config.episode_steps)
+            if kind == "specialist"
+            else TrainingEnvFactory(config, backbone.terrain_selector)
+        )
+        backbone.build(factory, 1, seed)
+        backbone.learn(config.train_steps, log_every=config.train_steps)
+        seconds = time.perf_counter() - start
+        terrains = [pack.case(c) for c in case_ids]
+        results = evaluate(backbone.predict, pack, "none", terrains, "eval", episodes, config.episode_steps)
+    finally:
+        backbone.close()
+    means = {c: statistics.mean(r.reward for r in results if r.terrain_id == c) for c in case_ids}
+    return kind, seed, means, seconds
+
+
+def generalist_from_run(run: Path, cases: list[str]) -> dict[str, dict[int, float]]:
+    """Per case and seed, the No-Context ARS agent's mean reward in a run's episodes.csv."""
+    episodes = pd.read_csv(Path(run) / "episodes.csv")
+    part = episodes[(episodes.method == "none") & (episodes.backbone == "ars") & (episodes.case.isin(cases))]
+    if part.empty:
+        raise SystemExit(f"{run}: no No-Context ARS episodes on cases {', '.join(cases)}")
+    if int(part.eval_seed.min()) != EVALUATION_SEED_BASE:
+        raise SystemExit(f"{run}: evaluation seeds differ from this benchmark's")
+    means = part.groupby(["case", "seed"])["reward"].mean()
+    return {case: {int(s): float(v) for s, v in means[case].items()} for case in cases}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", default="B,H,I")
+    parser.add_argument("--preset", default="standard")
+    parser.add_argument("--scenario", default="lancar-paper")
+    parser.add_argument("--seeds", default="0", help="Comma-separated training seeds of the specialists.")
+    parser.add_argument("--episodes", type=int, default=16)
+    parser.add_argument("--generalist-run", type=Path, default=None)
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+    cases = [c.strip() for c in args.cases.split(",") if c.strip()]
+    seeds = [int(s) for s in args.seeds.split(",")]
+    pack = load_scenario(args.scenario)
+    for case in cases:
+        pack.case(case)  # an unknown case names the valid ones before anything runs
+
+    tasks = [("specialist", args.scenario, args.preset, s, args.episodes, (c,)) for c in cases for s in seeds]
+    generalist: dict[str, dict[int, float]] = {c: {} for c in cases}
+    if args.generalist_run is not None:
+        generalist = generalist_from_run(args.generalist_run, cases)
+    else:
+        tasks += [("generalist", args.scenario, args.preset, s, args.episodes, tuple(cases)) for s in seeds]
+    specialist: dict[str, dict[int, float]] = {c: {} for c in cases}
+    context = multiprocessing.get_context("forkserver")
+    with context.Pool(max(1, args.workers)) as pool:
+        for kind, seed, means, seconds in pool.imap_unordered(train_and_evaluate, tasks):
+            target = specialist if kind == "specialist" else generalist
+            for case, mean in means.items():
+                target[case][seed] = mean
+                print(
+                    f"{kind} seed {seed} on {case}: mean reward {mean:.1f} (trained in {seconds:.0f} s)",
+                    flush=True,
+                )
+
+    print()
+    print("| case | ground | generalist (seeds) | specialist (seeds) | headroom |")
+    print("|---|---|---|---|---|")
+    gains = []
+    for case in cases:
+        g, s = statistics.mean(generalist[case].values()), statistics.mean(specialist[case].values())
+        gain = 100.0 * (s - g) / abs(g)
+        gains.append((g, s))
+        print(
+            f"| {case} | {pack.case(case).name} | {g:.1f} ({len(generalist[case])}) | "
+            f"{s:.1f} ({len(specialist[case])}) | {gain:+.1f}% |"
+        )
+    mean_g = statistics.mean(g for g, _ in gains)
+    mean_s = statistics.mean(s for _, s in gains)
+    print(
+        f"headroom={100.0 * (mean_s - mean_g) / abs(mean_g):+.1f}% "
+        f"(specialists {mean_s:.1f} vs generalist {mean_g:.1f})"
+    )
+
+
+if __name__ == "__main__":
+    main()
