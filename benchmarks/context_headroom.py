@@ -5,6 +5,7 @@ Usage::
 
     python benchmarks/context_headroom.py [--cases B,H,I] [--preset standard] [--seeds 0]
                                           [--generalist-run results/reference] [--workers 2]
+                                          [--cache results/headroom]
 
 A specialist is a No-Context ARS agent whose every training episode walks the case's own terrain:
 it needs no context because it only ever meets one ground, so it bounds what knowing the ground
@@ -12,20 +13,23 @@ can give a policy of this class at this budget. The generalist is the No-Context
 run given by ``--generalist-run`` (its episodes.csv, every seed), or, without it, trained here on the
 pack's training terrains with ``--seeds``. Both get the preset's budget and are evaluated on the
 case with the run's 16 fixed evaluation seeds. Headroom = (specialist − generalist) / |generalist|.
-The last line reads ``headroom=<percent over the cases' mean>``.
+The last line reads ``headroom=<percent over the cases' mean>``. With ``--cache DIR`` every
+trained-and-evaluated agent's result is kept as JSON and reused, so the specialists can be trained
+while the generalists' run is still going, and the comparison printed once it has finished.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import multiprocessing
 import statistics
 import time
 from dataclasses import replace
+from functools import partial
 from pathlib import Path
 
-import pandas as pd
-
+from lancar_bench.errors import LancarError
 from lancar_bench.evaluation import EVALUATION_SEED_BASE, evaluate
 from lancar_bench.registry import load_scenario
 from lancar_bench.training import TrainingEnvFactory, build_backbone, resolve_config
@@ -80,12 +84,54 @@ def train_and_evaluate(
     return kind, seed, means, seconds
 
 
+def cached(task: tuple, cache: Path | None) -> tuple[str, int, dict[str, float], float] | None:
+    """A task's result from the cache folder, if it ran before."""
+    path = cache_path(task, cache)
+    if path is None or not path.is_file():
+        return None
+    data = json.loads(path.read_text())
+    return data["kind"], data["seed"], data["means"], data["seconds"]
+
+
+def cache_path(task: tuple, cache: Path | None) -> Path | None:
+    """Where a task's result is kept: one JSON file named by everything that decides it."""
+    if cache is None:
+        return None
+    kind, scenario, preset, seed, episodes, cases = task
+    return Path(cache) / f"{kind}__{scenario}__{preset}__s{seed}__e{episodes}__{'-'.join(cases)}.json"
+
+
+def run_task(task: tuple, cache: Path | None) -> tuple[str, int, dict[str, float], float]:
+    """``train_and_evaluate``, through the cache."""
+    hit = cached(task, cache)
+    if hit is not None:
+        return hit
+    result = train_and_evaluate(task)
+    path = cache_path(task, cache)
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        kind, seed, means, seconds = result
+        path.write_text(json.dumps({"kind": kind, "seed": seed, "means": means, "seconds": seconds}))
+    return result
+
+
 def generalist_from_run(run: Path, cases: list[str]) -> dict[str, dict[int, float]]:
-    """Per case and seed, the No-Context ARS agent's mean reward in a run's episodes.csv."""
-    episodes = pd.read_csv(Path(run) / "episodes.csv")
+    """Per case and seed, the No-Context ARS agent's mean reward in a run's committed cells."""
+    from lancar_bench.store import RunStore
+
+    try:
+        episodes = RunStore(Path(run)).episodes()
+    except LancarError as error:
+        raise SystemExit(
+            f"{error}; run this again when it has (with --cache, nothing is trained twice)"
+        ) from None
     part = episodes[(episodes.method == "none") & (episodes.backbone == "ars") & (episodes.case.isin(cases))]
-    if part.empty:
-        raise SystemExit(f"{run}: no No-Context ARS episodes on cases {', '.join(cases)}")
+    missing = sorted(set(cases) - set(part.case))
+    if missing:
+        raise SystemExit(
+            f"{run}: no No-Context ARS episodes on case {', '.join(missing)} yet; run this again when "
+            "the run has evaluated them (with --cache, the specialists are not trained again)"
+        )
     if int(part.eval_seed.min()) != EVALUATION_SEED_BASE:
         raise SystemExit(f"{run}: evaluation seeds differ from this benchmark's")
     means = part.groupby(["case", "seed"])["reward"].mean()
@@ -101,6 +147,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=16)
     parser.add_argument("--generalist-run", type=Path, default=None)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--cache", type=Path, default=None, help="Keep and reuse each agent's result here.")
     args = parser.parse_args()
     cases = [c.strip() for c in args.cases.split(",") if c.strip()]
     seeds = [int(s) for s in args.seeds.split(",")]
@@ -109,15 +156,14 @@ def main() -> None:
         pack.case(case)  # an unknown case names the valid ones before anything runs
 
     tasks = [("specialist", args.scenario, args.preset, s, args.episodes, (c,)) for c in cases for s in seeds]
-    generalist: dict[str, dict[int, float]] = {c: {} for c in cases}
-    if args.generalist_run is not None:
-        generalist = generalist_from_run(args.generalist_run, cases)
-    else:
+    if args.generalist_run is None:
         tasks += [("generalist", args.scenario, args.preset, s, args.episodes, tuple(cases)) for s in seeds]
+    generalist: dict[str, dict[int, float]] = {c: {} for c in cases}
     specialist: dict[str, dict[int, float]] = {c: {} for c in cases}
     context = multiprocessing.get_context("forkserver")
     with context.Pool(max(1, args.workers)) as pool:
-        for kind, seed, means, seconds in pool.imap_unordered(train_and_evaluate, tasks):
+        runs = pool.imap_unordered(partial(run_task, cache=args.cache), tasks)
+        for kind, seed, means, seconds in runs:
             target = specialist if kind == "specialist" else generalist
             for case, mean in means.items():
                 target[case][seed] = mean
@@ -126,6 +172,8 @@ def main() -> None:
                     flush=True,
                 )
 
+    if args.generalist_run is not None:
+        generalist = generalist_from_run(args.generalist_run, cases)
     print()
     print("| case | ground | generalist (seeds) | specialist (seeds) | headroom |")
     print("|---|---|---|---|---|")

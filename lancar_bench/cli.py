@@ -392,6 +392,10 @@ def train(
     hp: Annotated[
         list[str] | None, typer.Option("--hp", help="Hyper-parameter override, key=value; repeatable.")
     ] = None,
+    tensorboard: Annotated[
+        Path | None,
+        typer.Option("--tensorboard", help="TensorBoard log folder; the run is named like --out."),
+    ] = None,
 ) -> None:
     """Train one agent by domain randomisation over the scenario's training terrains."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
@@ -401,6 +405,10 @@ def train(
 
     if out.exists():
         raise LancarError(f"output folder {str(out)!r} already exists; choose a new --out")
+    if tensorboard is not None:
+        from lancar_bench.training import check_tensorboard
+
+        check_tensorboard()
     config = resolve_config(
         backbone,
         method,
@@ -426,7 +434,7 @@ def train(
             reward = "-" if row.mean_episode_reward is None else f"{row.mean_episode_reward:.1f}"
             progress.update(task, completed=min(row.steps, config.train_steps), reward=reward)
 
-        run_training(config, out, on_progress=on_progress)
+        run_training(config, out, on_progress=on_progress, tensorboard=tensorboard)
         progress.update(task, completed=config.train_steps)
     console.print(
         f"trained {backbone}/{method} ({config.train_steps} steps, preset {preset}) -> {out}", markup=False
@@ -500,6 +508,12 @@ def run(
     retries: Annotated[
         int, typer.Option("--retries", min=0, help="Retries of a task whose worker died.")
     ] = 2,
+    tensorboard: Annotated[
+        Path | None,
+        typer.Option(
+            "--tensorboard", help="TensorBoard log folder, a run per agent (tensorboard extra)."
+        ),
+    ] = None,
 ) -> None:
     """Run the case × method × backbone (× seed) matrix and write results, tables and figures."""
     import os
@@ -523,6 +537,10 @@ def run(
         episode_steps=episode_steps,
     )
     check_executor(executor, ray_address)  # before anything is printed or written
+    if tensorboard is not None:
+        from lancar_bench.training import check_tensorboard
+
+        check_tensorboard()
     if resume and out is None:
         raise LancarError("--resume needs the --out of the run to continue")
     stamp = clock.strftime("%Y%m%d-%H%M%S")
@@ -550,6 +568,7 @@ def run(
             executor=executor,
             ray_address=ray_address,
             retries=retries,
+            tensorboard=tensorboard,
         )
     if outcome.evaluated or outcome.skipped:
         _, episodes = render_run(out)

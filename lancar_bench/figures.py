@@ -7,6 +7,7 @@ from pathlib import Path
 import pandas as pd
 
 from lancar_bench.report import BACKBONE_ORDER, METHOD_LABELS, METHOD_ORDER
+from lancar_bench.statistics import mean_curve
 
 
 def load_curves(agents_dir: Path) -> pd.DataFrame:
@@ -56,8 +57,8 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
             )
             if part.empty:
                 continue
-            by_step = part.groupby("step")["mean_episode_reward"]
-            mean, spread = by_step.mean(), by_step.std().fillna(0.0)
+            averaged = mean_curve(part)
+            mean, spread = averaged["mean"], averaged["std"]
             seeds = part.seed.nunique()
             label = METHOD_LABELS.get(method, method) + (f" ({seeds} seeds)" if seeds > 1 else "")
             (line,) = ax.plot(mean.index, mean.to_numpy(), label=label, linewidth=1.4)

@@ -53,14 +53,18 @@ def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
     )
 
 
-def train_task(config: RunConfig, cell: TrainCell) -> Timed:
-    """Worker: train one agent; return its folder's files (its config.json records the timing)."""
+def train_task(config: RunConfig, cell: TrainCell, tensorboard: str | None = None) -> Timed:
+    """Worker: train one agent; return its folder's files (its config.json records the timing).
+
+    ``tensorboard``: a folder (on the worker's machine) for TensorBoard logs, a run per agent.
+    """
     import json
 
     from lancar_bench.training import CONFIG_FILE, train
 
     with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
-        folder = train(training_config_for(config, cell), Path(scratch) / cell.key)
+        logs = Path(tensorboard) if tensorboard else None
+        folder = train(training_config_for(config, cell), Path(scratch) / cell.key, tensorboard=logs)
         timing = json.loads((folder / CONFIG_FILE).read_text()).get("timing", {})
         return Timed(read_folder(folder), timing)
 
@@ -148,8 +152,13 @@ def run_matrix(
     executor: str = "local",
     ray_address: str | None = None,
     retries: int = DEFAULT_RETRIES,
+    tensorboard: Path | None = None,
 ) -> RunOutcome:
-    """Run (or resume) the matrix into ``out``; failed cells are reported, not raised."""
+    """Run (or resume) the matrix into ``out``; failed cells are reported, not raised.
+
+    ``tensorboard``: a folder for the trainings' TensorBoard logs, one run per agent named like its
+    folder under ``agents/`` (it does not change the numbers, so it is not part of the configuration).
+    """
     store = RunStore(out)
     chosen = make_executor(executor, workers, Path(out), ray_address)  # checks the names first
     with RunLock(Path(out)):  # one process per run folder; a second one is refused here
@@ -162,7 +171,8 @@ def run_matrix(
         with chosen:  # an executor that fails to start leaves no config.json behind
             if not resuming:
                 store.begin(run_record(config, workers, run_id, executor))
-            return MatrixRun(config, store, run_id, chosen, retries, on_progress).run()
+            logs = str(Path(tensorboard).resolve()) if tensorboard is not None else None
+            return MatrixRun(config, store, run_id, chosen, retries, on_progress, logs).run()
 
 
 class MatrixRun:
@@ -176,8 +186,10 @@ class MatrixRun:
         executor: Executor,
         retries: int,
         on_progress: ProgressHook | None,
+        tensorboard: str | None = None,
     ) -> None:
         self.config, self.store, self.run_id = config, store, run_id
+        self.tensorboard = tensorboard
         self.executor, self.retries = executor, max(0, int(retries))
         self.notify: ProgressHook = on_progress or (lambda *args: None)
         self.outcome = RunOutcome()
@@ -198,7 +210,7 @@ class MatrixRun:
         for cell in todo_cells:
             self.waiting.setdefault(cell.agent.key, []).append(cell)
         for agent in todo_agents:
-            self.submit(Task(f"train:{agent.key}", train_task, (self.config, agent)), agent)
+            self.submit(Task(f"train:{agent.key}", train_task, (self.config, agent, self.tensorboard)), agent)
         for agent in agents:
             if self.store.agent_done(agent) and agent.key in self.waiting:
                 self.submit_evaluations(agent, read_folder(self.store.agent_dir(agent)))

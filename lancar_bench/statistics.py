@@ -158,6 +158,29 @@ def aggregate_interval(
     return interval(stratified_resample(scores, picks).mean(axis=(1, 2)))
 
 
+def mean_curve(curve: pd.DataFrame) -> pd.DataFrame:
+    """The mean over seeds of training curves, aligned by logged point (index ``step``).
+
+    Seeds log at the same points but not always at the same step (an episode that ends in a fall
+    is short), so the k-th point of every seed is averaged, at the seeds' mean step. Columns:
+    ``mean``, ``std`` (0 for one seed) and ``seeds``.
+    """
+    data = curve.dropna(subset=["mean_episode_reward"])
+    if "seed" not in data.columns:
+        data = data.assign(seed=0)
+    data = data.sort_values(["seed", "step"]).assign(point=lambda d: d.groupby("seed").cumcount())
+    grouped = data.groupby("point")
+    frame = pd.DataFrame(
+        {
+            "step": grouped["step"].mean(),
+            "mean": grouped["mean_episode_reward"].mean(),
+            "std": grouped["mean_episode_reward"].std().fillna(0.0),
+            "seeds": grouped["seed"].nunique(),
+        }
+    )
+    return frame.set_index("step")
+
+
 def last_fifth_gain(curve: pd.DataFrame) -> float | None:
     """Relative gain of a training curve over its last fifth of steps, in percent.
 
@@ -165,10 +188,9 @@ def last_fifth_gain(curve: pd.DataFrame) -> float | None:
     gain compares the mean reward over the last tenth of training with the mean over the tenth
     that ends at 80% of the steps; under 2% is taken as a plateau.
     """
-    data = curve.dropna(subset=["mean_episode_reward"])
-    if data.empty:
+    if curve.dropna(subset=["mean_episode_reward"]).empty:
         return None
-    mean = data.groupby("step")["mean_episode_reward"].mean()
+    mean = mean_curve(curve)["mean"]
     total = float(mean.index.max())
     late = mean[mean.index > 0.9 * total]
     before = mean[(mean.index > 0.7 * total) & (mean.index <= 0.8 * total)]

@@ -185,10 +185,26 @@ def build_backbone(config: TrainingConfig) -> Any:
     return load_plugin("backbones", config.backbone)(config.hyperparameters)
 
 
-def train(config: TrainingConfig, out: Path, on_progress: Any = None, log_every: int | None = None) -> Path:
+def check_tensorboard() -> None:
+    """Refuse ``--tensorboard`` without the TensorBoard package, naming the extra to install."""
+    from importlib.util import find_spec
+
+    if find_spec("tensorboard") is None:
+        raise LancarError('--tensorboard needs TensorBoard: pip install "lancar-bench[tensorboard]"')
+
+
+def train(
+    config: TrainingConfig,
+    out: Path,
+    on_progress: Any = None,
+    log_every: int | None = None,
+    tensorboard: Path | None = None,
+) -> Path:
     """Train one agent and write its folder ``out``; return ``out``.
 
     ``out`` must not exist yet (nothing is overwritten); it appears complete or not at all.
+    ``tensorboard``: a folder for the backbone's TensorBoard logs, one run named like ``out``
+    (SB3 backbones write them; a backbone without TensorBoard support ignores it).
     """
     from lancar_bench.store import atomic_folder
 
@@ -196,6 +212,9 @@ def train(config: TrainingConfig, out: Path, on_progress: Any = None, log_every:
     if out.exists():
         raise LancarError(f"output folder {str(out)!r} already exists; choose a new --out")
     backbone = build_backbone(config)
+    if tensorboard is not None:
+        check_tensorboard()
+        backbone.tensorboard_run = Path(tensorboard) / out.name
     try:
         with atomic_folder(out) as partial:
             start = time.perf_counter()

@@ -90,6 +90,9 @@ class Backbone(ABC):
         )
         self.curve: list[TrainingProgress] = []
         """The training curve :meth:`learn` records (written as ``training_curve.csv``)."""
+        self.tensorboard_run: Path | None = None
+        """A folder for this training's TensorBoard run, set before :meth:`build` when the user asks
+        for one (``--tensorboard``); a backbone without TensorBoard support ignores it."""
 
     @classmethod
     def default_hyperparameters(cls) -> dict[str, Any]:

@@ -194,6 +194,11 @@ class Sb3Backbone(Backbone):
             verbose=0,
             **self.model_kwargs(),
         )
+        if self.tensorboard_run is not None:
+            from stable_baselines3.common.logger import configure
+
+            # A logger of our own names the run exactly (SB3's tensorboard_log appends "_1").
+            self.model.set_logger(configure(str(self.tensorboard_run), ["tensorboard"]))
 
     # ------------------------------------------------------------------ training
     def learn_kwargs(self) -> dict[str, Any]:

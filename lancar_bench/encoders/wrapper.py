@@ -89,7 +89,8 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         terrain_id = options.pop("terrain_id", None)
         if terrain_id is not None:
             if terrain_id not in self._by_id:
-                raise LancarError(f"unknown terrain_id {terrain_id!r}; valid ids are {', '.join(self._by_id)}")
+                valid = ", ".join(self._by_id)
+                raise LancarError(f"unknown terrain_id {terrain_id!r}; valid ids are {valid}")
             episode = self._spoken_variant(self._by_id[terrain_id])
         elif self._episode is not None and not self._stepped and seed is None:
             episode = self._episode  # the last reset's episode was never walked: walk it now

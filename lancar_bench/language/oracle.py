@@ -1,18 +1,21 @@
 """The ``oracle`` translator: the true levels behind a known sentence (an ablation upper bound).
 
-It knows every sentence of the installed scenario packs (training descriptions and evaluation
-cases) and answers with the true levels of that sentence's physical terrain. A sentence from no
-pack is an error, not a guess.
+It knows every sentence of the installed scenario packs (training descriptions, the sentences a
+pack's ``[training] spoken`` setting generates for its training episodes, and evaluation cases) and
+answers with the true levels of that sentence's physical terrain, all five of them. A sentence from
+no pack is an error, not a guess.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import itertools
+from collections.abc import Iterable, Iterator
 
 from lancar_bench.context import terrain_levels
 from lancar_bench.errors import LancarError
 from lancar_bench.language.translation import Translation, Translator
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
+from lancar_bench.terrain import PROPERTY_NAMES
 
 
 class OracleTranslator(Translator):
@@ -27,7 +30,7 @@ class OracleTranslator(Translator):
             packs = load_all_scenarios()
         self._by_text: dict[str, tuple[str, ScenarioTerrain]] = {}
         for pack in packs:
-            for entry in (*pack.training, *pack.cases):
+            for entry in (*pack.training, *training_sentences(pack), *pack.cases):
                 self._by_text.setdefault(self._key(entry.description), (pack.name, entry))
 
     @staticmethod
@@ -49,3 +52,11 @@ class OracleTranslator(Translator):
             for name, value in entry.terrain.as_dict().items()
         }
         return Translation(levels=levels, rationale=rationale)
+
+
+def training_sentences(pack: ScenarioPack) -> Iterator[ScenarioTerrain]:
+    """Every sentence the training episodes of ``pack`` can speak (``[training] spoken``)."""
+    for count in pack.training_spoken or ():
+        for properties in itertools.combinations(PROPERTY_NAMES, count):
+            for entry in pack.training:
+                yield entry.spoken_variant(properties)

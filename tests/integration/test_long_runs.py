@@ -139,3 +139,31 @@ def test_messages_with_brackets_print_exactly_as_raised(tmp_path, cli):
     for args, message in cases:
         assert cli_error(cli, *args) == f"error: {message}"
     assert not (tmp_path / "x").exists()
+
+
+def test_tensorboard_gets_one_run_per_agent_named_like_its_folder(tmp_path, cli):
+    pytest.importorskip("tensorboard")
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    logs = tmp_path / "tb"
+    result = cli("run", *TINY, "--workers", "2", "--out", str(tmp_path / "run"), "--tensorboard", str(logs))
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in logs.iterdir()) == ["none__ars__s0", "oracle__ars__s0"]
+    events = EventAccumulator(str(logs / "oracle__ars__s0"))
+    events.Reload()
+    assert "rollout/ep_rew_mean" in events.Tags()["scalars"]
+    record = json.loads((tmp_path / "run" / "config.json").read_text())
+    assert "tensorboard" not in json.dumps(record["config"])  # logging does not change the numbers
+
+
+def test_tensorboard_without_the_package_names_the_extra(monkeypatch):
+    import importlib.util
+
+    from lancar_bench.training import check_tensorboard
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "tensorboard" else real(name, *a)
+    )
+    with pytest.raises(LancarError, match=r'needs TensorBoard: pip install "lancar-bench\[tensorboard\]"'):
+        check_tensorboard()

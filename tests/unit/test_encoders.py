@@ -80,3 +80,14 @@ def test_oracle_and_embedding_see_the_same_in_training(pack):
 
 def test_no_context_is_empty(pack):
     assert NoContextEncoder(pack).encode(pack.case("A"), "eval").size == 0
+
+
+def test_the_oracle_translator_knows_every_training_sentence_and_answers_all_five_true_levels(pack):
+    """So ``--translator oracle`` works with training sentences that name 3 to 5 properties."""
+    from lancar_bench.language.oracle import OracleTranslator
+
+    translator = OracleTranslator([pack])
+    terrain = pack.training[5]
+    spoken = terrain.spoken_variant(("restitution", "stiffness", "damping"))
+    assert translator.translate(spoken.description).levels == terrain.true_levels
+    assert translator.translate(pack.case("B").description).levels == pack.case("B").true_levels
