@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from lancar_bench.report import BACKBONE_ORDER, METHOD_LABELS, METHOD_ORDER
+from lancar_bench.report import BACKBONE_ORDER, METHOD_LABELS, METHOD_ORDER, in_order
 from lancar_bench.statistics import mean_curve
 
 
@@ -21,11 +21,6 @@ def load_curves(agents_dir: Path) -> pd.DataFrame:
         frame = pd.read_csv(curve)
         frames.append(frame.assign(method=method, backbone=backbone, seed=int(seed[1:])))
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
-
-
-def _ordered(values, preferred) -> list[str]:
-    present = set(values)
-    return [v for v in preferred if v in present] + sorted(present - set(preferred))
 
 
 def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
@@ -46,8 +41,8 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
     out_dir = Path(out_dir)
     (out_dir / "figures").mkdir(parents=True, exist_ok=True)
     written = []
-    backbones = _ordered(curves.backbone, BACKBONE_ORDER)
-    methods = _ordered(curves.method, METHOD_ORDER)
+    backbones = in_order(curves.backbone, BACKBONE_ORDER)
+    methods = in_order(curves.method, METHOD_ORDER)
     figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
     for column, backbone in enumerate(backbones):
         ax = axes[0][column]
@@ -112,20 +107,19 @@ def plot_aggregates(episodes: pd.DataFrame, out_dir: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from lancar_bench.report import LEVEL_LABELS, normalise_results
+    from lancar_bench.report import case_groups, normalise_results
     from lancar_bench.statistics import aggregate_interval, aggregate_score, score_matrix
 
     if episodes.empty or "seed" not in episodes.columns:
         return []
     data = normalise_results(episodes)
-    backbones = _ordered(data.backbone, BACKBONE_ORDER)
-    methods = _ordered(data.method, METHOD_ORDER)
-    levels = _ordered(data.context_level, ("low", "high"))
+    backbones = in_order(data.backbone, BACKBONE_ORDER)
+    methods = in_order(data.method, METHOD_ORDER)
+    groups = case_groups(data)
     figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
     for column, backbone in enumerate(backbones):
         ax = axes[0][column]
-        for offset, level in enumerate(levels):
-            cases = sorted(data[data.context_level == level].case.unique())
+        for offset, (label, cases) in enumerate(groups):
             xs, ys, errors = [], [], [[], []]
             for index, method in enumerate(methods):
                 scores = score_matrix(data, method, backbone, cases)
@@ -133,11 +127,11 @@ def plot_aggregates(episodes: pd.DataFrame, out_dir: Path) -> list[Path]:
                     continue
                 value = aggregate_score(scores)
                 low, high = aggregate_interval(scores) or (value, value)
-                xs.append(index + (offset - (len(levels) - 1) / 2) * 0.2)
+                xs.append(index + (offset - (len(groups) - 1) / 2) * 0.2)
                 ys.append(value)
                 errors[0].append(value - low)
                 errors[1].append(high - value)
-            ax.errorbar(xs, ys, yerr=errors, fmt="o", capsize=3, label=LEVEL_LABELS.get(level, level))
+            ax.errorbar(xs, ys, yerr=errors, fmt="o", capsize=3, label=label)
         ax.set_xticks(
             range(len(methods)), [METHOD_LABELS.get(m, m) for m in methods], rotation=20, fontsize=7
         )

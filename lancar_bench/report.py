@@ -81,7 +81,8 @@ def normalise_results(frame: pd.DataFrame, source: str = "table") -> pd.DataFram
     return out
 
 
-def _ordered(values: Sequence[str], preferred: Sequence[str]) -> list[str]:
+def in_order(values: Sequence[str], preferred: Sequence[str]) -> list[str]:
+    """The distinct ``values``: those in ``preferred`` in its order, then the rest sorted."""
     seen = list(dict.fromkeys(values))
     return [v for v in preferred if v in seen] + sorted(v for v in seen if v not in preferred)
 
@@ -163,8 +164,8 @@ def paper_table(frame: pd.DataFrame) -> pd.DataFrame:
     pivot = cells.pivot_table(
         index=["method", "backbone"], columns="case", values="mean_episodic_reward", aggfunc="mean"
     )
-    methods = _ordered(cells["method"], METHOD_ORDER)
-    backbones = _ordered(cells["backbone"], BACKBONE_ORDER)
+    methods = in_order(cells["method"], METHOD_ORDER)
+    backbones = in_order(cells["backbone"], BACKBONE_ORDER)
     index = [(m, b) for m in methods for b in backbones if (m, b) in pivot.index]
     return pivot.reindex(index)
 
@@ -291,8 +292,8 @@ def comparisons(frame: pd.DataFrame) -> pd.DataFrame:
     cells = aggregate(normalise_results(frame))
     means = cells.groupby(["backbone", "context_level", "method"])["mean_episodic_reward"].mean()
     rows = []
-    for backbone in _ordered(cells["backbone"], BACKBONE_ORDER):
-        for level in _ordered(cells["context_level"], ("low", "high")):
+    for backbone in in_order(cells["backbone"], BACKBONE_ORDER):
+        for level in in_order(cells["context_level"], ("low", "high")):
             for a, b in COMPARISONS:
                 if (backbone, level, a) in means and (backbone, level, b) in means:
                     mean_a, mean_b = means[(backbone, level, a)], means[(backbone, level, b)]
@@ -327,7 +328,7 @@ def summary_markdown(frame: pd.DataFrame, curves: pd.DataFrame | None = None) ->
         "Relative difference of the case-averaged mean episodic rewards, as the paper computes it:",
         "(mean of method A over the level's cases − mean of method B) / |mean of B|, in percent.",
     ]
-    for level in _ordered(table["context_level"], ("low", "high")):
+    for level in in_order(table["context_level"], ("low", "high")):
         part = table[table.context_level == level]
         title = LEVEL_LABELS.get(level, "All cases")
         lines += [
@@ -363,7 +364,6 @@ def _interval_sections(frame: pd.DataFrame) -> list[str]:
     data = normalise_results(frame)
     if data["seed"].nunique() < 2:
         return ["", "One training seed: no intervals. Run with `--seeds 5` to tell methods from seed noise."]
-    groups = [(level, members) for level, members in _level_cases(data)]
     lines = [
         "",
         "# Over training seeds",
@@ -374,14 +374,13 @@ def _interval_sections(frame: pd.DataFrame) -> list[str]:
         "P(A > B): the chance that a seed of A scores above a seed of B on a case, averaged over",
         "cases (rliable's probability of improvement). Definitions: lancar_bench/statistics.py.",
     ]
-    methods = _ordered(data["method"], METHOD_ORDER)
-    for backbone in _ordered(data["backbone"], BACKBONE_ORDER):
-        for level, cases in groups:
+    methods = in_order(data["method"], METHOD_ORDER)
+    for backbone in in_order(data["backbone"], BACKBONE_ORDER):
+        for title, cases in case_groups(data):
             matrices = {m: score_matrix(data, m, backbone, cases) for m in methods}
             present = {m: v for m, v in matrices.items() if v is not None}
             if not present:
                 continue
-            title = LEVEL_LABELS.get(level, "All cases")
             lines += [
                 "",
                 f"## {backbone.upper()}, {title} ({', '.join(cases)})",
@@ -435,14 +434,6 @@ def _verdict(label: str, result) -> str:
     )
 
 
-def _level_cases(data: pd.DataFrame) -> list[tuple[str, list[str]]]:
-    levels = data.drop_duplicates("case").set_index("case")["context_level"].to_dict()
-    groups = []
-    for level in _ordered(list(levels.values()), ("low", "high")):
-        groups.append((level, sorted(c for c, lvl in levels.items() if lvl == level)))
-    return groups
-
-
 def _plateau_section(curves: pd.DataFrame) -> list[str]:
     """How much each (backbone, method)'s mean training curve gained in its last fifth."""
     from lancar_bench.statistics import last_fifth_gain
@@ -457,8 +448,8 @@ def _plateau_section(curves: pd.DataFrame) -> list[str]:
         "| Backbone | Method | seeds | last-fifth gain |",
         "|---|---|---|---|",
     ]
-    for backbone in _ordered(curves["backbone"], BACKBONE_ORDER):
-        for method in _ordered(curves["method"], METHOD_ORDER):
+    for backbone in in_order(curves["backbone"], BACKBONE_ORDER):
+        for method in in_order(curves["method"], METHOD_ORDER):
             part = curves[(curves.backbone == backbone) & (curves.method == method)]
             if part.empty:
                 continue

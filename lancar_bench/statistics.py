@@ -45,9 +45,14 @@ def aggregate_score(scores: np.ndarray) -> float:
 
 def probability_of_improvement(x: np.ndarray, y: np.ndarray) -> float:
     """P(X > Y): per case, the share of (seed of X, seed of Y) pairs where X wins, ties halved."""
-    wins = (x[:, :, None] > y[:, None, :]).mean(axis=(1, 2))
-    ties = (x[:, :, None] == y[:, None, :]).mean(axis=(1, 2))
-    return float((wins + 0.5 * ties).mean())
+    return float(_improvement(x, y))
+
+
+def _improvement(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """P(X > Y) of score arrays shaped (..., cases, seeds): one value per leading index."""
+    wins = (x[..., :, :, None] > y[..., :, None, :]).mean(axis=(-2, -1))
+    ties = (x[..., :, :, None] == y[..., :, None, :]).mean(axis=(-2, -1))
+    return (wins + 0.5 * ties).mean(axis=-1)
 
 
 def resample_picks(shape: tuple[int, int], rng: np.random.Generator, reps: int) -> np.ndarray:
@@ -126,9 +131,7 @@ def compare(
         diff_ci = interval(agg_x - agg_y)
         with np.errstate(divide="ignore", invalid="ignore"):
             rel_ci = interval(100.0 * (agg_x - agg_y) / np.abs(agg_y))
-        wins = (boot_x[:, :, :, None] > boot_y[:, :, None, :]).mean(axis=(2, 3))
-        ties = (boot_x[:, :, :, None] == boot_y[:, :, None, :]).mean(axis=(2, 3))
-        prob_ci = interval((wins + 0.5 * ties).mean(axis=1))
+        prob_ci = interval(_improvement(boot_x, boot_y))
     x, y, backbone, cases = names
     return Comparison(
         x=x,
