@@ -68,23 +68,30 @@ def measure(backbone: str, scale: float) -> dict[str, float]:
     }
 
 
-def simulate(train_seconds: dict[str, float], eval_seconds: dict[str, float], workers: int) -> float:
-    """Wall seconds of the paper matrix (3 methods x 4 backbones, 10 cases) on ``workers`` cores.
+def simulate(
+    train_seconds: dict[str, float], eval_seconds: dict[str, float], workers: int, methods: int = 3
+) -> float:
+    """Wall seconds of the paper matrix (``methods`` x the backbones, 10 cases) on ``workers`` cores.
 
     The runner's order: every training queued first, each agent's 10 evaluations queued when it
-    finishes; a free worker takes the oldest queued task.
+    finishes; a free worker takes the longest queued task (the executors' ``TaskQueue``).
     """
-    queue = [("train", b) for _ in range(3) for b in train_seconds]
-    running: list[tuple[float, str, str]] = []
+    from lancar_bench.executors.base import Task, TaskQueue
+
+    queue = TaskQueue()
+    for index, backbone in enumerate(b for _ in range(methods) for b in train_seconds):
+        queue.push(Task(f"train:{backbone}:{index}", print, (), cost=train_seconds[backbone]))
+    running: list[tuple[float, str]] = []
     clock = 0.0
     while queue or running:
         while queue and len(running) < workers:
-            kind, backbone = queue.pop(0)
-            cost = train_seconds[backbone] if kind == "train" else eval_seconds[backbone]
-            heapq.heappush(running, (clock + cost, kind, backbone))
-        clock, kind, backbone = heapq.heappop(running)
+            task = queue.pop()
+            heapq.heappush(running, (clock + task.cost, task.key))
+        clock, key = heapq.heappop(running)
+        kind, backbone, _ = key.split(":")
         if kind == "train":
-            queue += [("eval", backbone)] * 10
+            for case in range(10):
+                queue.push(Task(f"eval:{backbone}:{case}", print, (), cost=eval_seconds[backbone]))
     return clock
 
 
@@ -105,6 +112,10 @@ def main() -> None:
             f"{r['train_hours_2M']:.2f} | {r['eval_steps_per_s']:.0f} | {r['eval_cell_seconds']:.0f} |"
         )
     print(json.dumps({r["backbone"]: r for r in rows}))
+    if [r["backbone"] for r in rows] == ["ars"]:
+        trains, evals = {"ars": rows[0]["train_hours_2M"] * 3600}, {"ars": rows[0]["eval_cell_seconds"]}
+        minutes = simulate(trains, evals, 2) / 60
+        print(f"\nthe paper's ARS column (3 agents, 30 cells) on 2 workers: {minutes:.0f} min")
     if {r["backbone"] for r in rows} == set(SLICES):
         trains = {r["backbone"]: r["train_hours_2M"] * 3600 for r in rows}
         evals = {r["backbone"]: r["eval_cell_seconds"] for r in rows}

@@ -510,9 +510,7 @@ def run(
     ] = 2,
     tensorboard: Annotated[
         Path | None,
-        typer.Option(
-            "--tensorboard", help="TensorBoard log folder, a run per agent (tensorboard extra)."
-        ),
+        typer.Option("--tensorboard", help="TensorBoard log folder, a run per agent (tensorboard extra)."),
     ] = None,
 ) -> None:
     """Run the case × method × backbone (× seed) matrix and write results, tables and figures."""

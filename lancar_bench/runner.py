@@ -6,7 +6,8 @@ process writes the run folder, each piece under a temporary name and then rename
 dead worker nor a killed run can leave half a result, and workers need no shared filesystem. Each
 cell depends only on its own seeds, so the numbers are the same on any executor and any number of
 workers. A task whose worker dies is retried up to ``retries`` times; a task that raises is not
-(its error would repeat).
+(its error would repeat). Executors start the longest waiting task first (estimates from
+:mod:`lancar_bench.scheduling`), and an agent's cells are queued as soon as it is trained.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from typing import Any
 from lancar_bench.executors import Executor, Finished, Task, make_executor
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell, eval_cells, train_cells
 from lancar_bench.run_lock import RunLock
+from lancar_bench.scheduling import evaluation_seconds, training_seconds
 from lancar_bench.store import RunStore, read_folder, run_record, write_folder
 from lancar_bench.timing import timing_record
 
@@ -210,7 +212,8 @@ class MatrixRun:
         for cell in todo_cells:
             self.waiting.setdefault(cell.agent.key, []).append(cell)
         for agent in todo_agents:
-            self.submit(Task(f"train:{agent.key}", train_task, (self.config, agent, self.tensorboard)), agent)
+            args = (self.config, agent, self.tensorboard)
+            self.submit(Task(f"train:{agent.key}", train_task, args, cost=self.training_cost(agent)), agent)
         for agent in agents:
             if self.store.agent_done(agent) and agent.key in self.waiting:
                 self.submit_evaluations(agent, read_folder(self.store.agent_dir(agent)))
@@ -234,8 +237,14 @@ class MatrixRun:
         if not cells:
             return
         shared = self.executor.share(files)
+        cost = evaluation_seconds(self.config.episodes, training_config_for(self.config, agent).episode_steps)
         for cell in cells:
-            self.submit(Task(f"eval:{cell.key}", eval_task, (self.config, cell, self.run_id, shared)), cell)
+            args = (self.config, cell, self.run_id, shared)
+            self.submit(Task(f"eval:{cell.key}", eval_task, args, cost=cost), cell)
+
+    def training_cost(self, agent: TrainCell) -> float:
+        """Estimated seconds to train ``agent``."""
+        return training_seconds(agent.backbone, training_config_for(self.config, agent).train_steps)
 
     def collect(self, finished: Finished) -> None:
         """Commit a result, retry a dead worker's task, or record a failure."""

@@ -305,9 +305,7 @@ def sample_training_terrains(seed: int, count: int) -> list[ScenarioTerrain]:
     return terrains
 
 
-def training_toml(
-    terrains: Sequence[ScenarioTerrain], seed: int, spoken: Sequence[int] | None = None
-) -> str:
+def training_toml(terrains: Sequence[ScenarioTerrain], seed: int, spoken: Sequence[int] | None = None) -> str:
     """The ``[training]`` section of a pack for sampled terrains."""
     lines = ["[training]", f"seed = {seed}"]
     if spoken is not None:

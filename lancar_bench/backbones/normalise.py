@@ -1,4 +1,4 @@
-"""Observation statistics for the sensor entries only: the context reaches the policy as it is."""
+"""Observation statistics for the sensor entries only (the context passes as it is), and their scaling."""
 
 from __future__ import annotations
 
@@ -36,3 +36,23 @@ class SensorStatistics(RunningMeanStd):
         twin = SensorStatistics(self.mean.shape, self.context, self.epsilon)
         twin.mean, twin.var, twin.count = self.mean.copy(), self.var.copy(), float(self.count)
         return twin
+
+
+class ObservationScaler:
+    """VecNormalize's observation scaling with fixed statistics: ``clip((x - mean) / sqrt(var + eps))``."""
+
+    @classmethod
+    def of_state(cls, state: dict) -> ObservationScaler:
+        """From a saved ``normaliser.json`` (``mean``, ``var``, ``epsilon``, ``clip_obs``)."""
+        return cls(state["mean"], state["var"], state["epsilon"], state["clip_obs"])
+
+    def __init__(self, mean: np.ndarray, var: np.ndarray, epsilon: float, clip: float) -> None:
+        self.mean = np.array(mean, dtype=np.float64)
+        self.std = np.sqrt(np.asarray(var, dtype=np.float64) + epsilon)
+        self.clip = float(clip)
+
+    def __call__(self, observation: np.ndarray) -> np.ndarray:
+        """The scaled observation, float32."""
+        scaled = (observation - self.mean) / self.std
+        # min/max rather than np.clip: the same values at a fraction of the call overhead.
+        return np.minimum(np.maximum(scaled, -self.clip), self.clip).astype(np.float32)

@@ -160,6 +160,7 @@ class Sb3Backbone(Backbone):
         self.model: Any = None
         self.vec_env: Any = None
         self.normaliser: dict[str, Any] | None = None
+        self._scaler: tuple[dict[str, Any], Any] | None = None  # (the normaliser it was made of, scaler)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -235,11 +236,11 @@ class Sb3Backbone(Backbone):
         """Apply the saved observation statistics (as VecNormalize does)."""
         if self.normaliser is None:
             return observation
-        state = self.normaliser
-        scaled = (observation - np.asarray(state["mean"])) / np.sqrt(
-            np.asarray(state["var"]) + state["epsilon"]
-        )
-        return np.clip(scaled, -state["clip_obs"], state["clip_obs"]).astype(np.float32)
+        if self._scaler is None or self._scaler[0] is not self.normaliser:
+            from lancar_bench.backbones.normalise import ObservationScaler
+
+            self._scaler = (self.normaliser, ObservationScaler.of_state(self.normaliser))
+        return self._scaler[1](observation)
 
     def predict(self, observation: np.ndarray, deterministic: bool = True) -> np.ndarray:
         """The action for one raw observation."""
@@ -281,11 +282,12 @@ class ARSBackbone(Sb3Backbone):
     """Augmented Random Search with a linear policy (sb3-contrib), the paper's backbone."""
 
     name = "ars"
-    algorithm_class_path = "sb3_contrib.ARS"
+    algorithm_class_path = "lancar_bench.backbones.ars_rollouts.LoopARS"
 
     def __init__(self, hyperparameters: Mapping[str, Any] | None = None) -> None:
         super().__init__(hyperparameters)
         self.async_eval: Any = None
+        self._actor: Any = None  # the policy as a plain function, made on first predict
 
     def build(self, make_env: EnvFactory, n_envs: int, seed: int) -> None:
         """One env in this process; with ``n_envs`` > 1, that many evaluation workers."""
@@ -296,6 +298,14 @@ class ARSBackbone(Sb3Backbone):
             builders = [_worker_env(make_env, rank + 1, self.hyperparameters) for rank in range(n_envs)]
             self.async_eval = AsyncEval(builders, self.model.policy)
             self.async_eval.seed(seed)
+
+    def predict(self, observation: np.ndarray, deterministic: bool = True) -> np.ndarray:
+        """The action for one raw observation: SB3's, through the actor training used."""
+        if self._actor is None:
+            from lancar_bench.backbones.ars_rollouts import policy_actor
+
+            self._actor = policy_actor(self.model.policy)
+        return self._actor(self.normalise(np.asarray(observation, np.float32)))
 
     def learn_kwargs(self) -> dict[str, Any]:
         """The evaluation workers, when there are any."""
@@ -309,6 +319,7 @@ class ARSBackbone(Sb3Backbone):
             super().learn(total_steps, on_progress, log_every)
         finally:
             self.async_eval = None  # sb3-contrib's learn() closes it
+            self._actor = None  # the weights changed
 
     def close(self) -> None:
         """Close envs and any evaluation workers."""

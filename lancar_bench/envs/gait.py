@@ -43,6 +43,29 @@ class GaitState:
     in_stance: np.ndarray  # (4,) bool
 
 
+@dataclass(frozen=True)
+class GaitFrame:
+    """The time-dependent part of the foot offsets at one instant, for the spec's step length.
+
+    The clearance and penetration (policy-modulated every step) only scale ``swing_lift`` and
+    ``stance_dip``, so a frame is computed once per control time and reused by every episode. Its
+    numbers are Python floats: the control loop does its per-leg arithmetic on floats.
+    """
+
+    phases: tuple[float, ...]  # per leg, cycle phase in [0, 1)
+    in_stance: tuple[bool, ...]
+    x: tuple[float, ...]  # forward offsets
+    stance_dip: tuple[float, ...]  # stance height profile per unit of penetration depth
+    swing_lift: tuple[float, ...]  # swing height profile: the Bezier z before the clearance scaling
+
+    def heights(self, clearance: float, penetration: float) -> list[float]:
+        """Per leg, the foot's height offset at this clearance and penetration depth."""
+        return [
+            -penetration * dip if stance else clearance * lift / _SWING_Z_PEAK
+            for stance, dip, lift in zip(self.in_stance, self.stance_dip, self.swing_lift, strict=True)
+        ]
+
+
 class TrotGait:
     """Foot offsets of a trot as a function of time.
 
@@ -53,11 +76,15 @@ class TrotGait:
         (4, 3)
     """
 
+    MAX_CACHED_FRAMES = 100_000
+    """Bound on :meth:`frame`'s cache (a 5000-step episode at 100 Hz uses 5000)."""
+
     def __init__(self, spec: GaitSpec) -> None:
         self.spec = spec
         self.period = spec.stance_period + spec.swing_period
         self.duty = spec.stance_period / self.period
         self.offsets = np.asarray(spec.phase_offsets, dtype=float)
+        self._frames: dict[float, GaitFrame] = {}
 
     def state(self, time: float) -> GaitState:
         """Phase of every leg at ``time`` seconds since the gait started."""
@@ -74,17 +101,43 @@ class TrotGait:
         self, state: GaitState, clearance: float, penetration: float, step_length: float | None = None
     ) -> np.ndarray:
         """Like :meth:`foot_offsets`, for an already computed :class:`GaitState`."""
+        return self.offsets_of(self._frame_of(state, step_length), clearance, penetration)
+
+    def frame(self, time: float) -> GaitFrame:
+        """The :class:`GaitFrame` at ``time``, computed on first use and then cached.
+
+        The control loop asks for the same few thousand instants in every episode, so the gait's
+        Bezier basis and trigonometry run once per instant instead of once per step.
+        """
+        frame = self._frames.get(time)
+        if frame is None:
+            if len(self._frames) >= self.MAX_CACHED_FRAMES:
+                self._frames.clear()
+            frame = self._frames[time] = self._frame_of(self.state(time), None)
+        return frame
+
+    def _frame_of(self, state: GaitState, step_length: float | None) -> GaitFrame:
         length = self.spec.step_length if step_length is None else step_length
         stance_s = np.clip(state.phases / self.duty, 0.0, 1.0)
         swing_s = np.clip((state.phases - self.duty) / (1.0 - self.duty), 0.0, 1.0)
-        # Stance: straight back from +L to -L, dipping by `penetration` at mid-stance.
+        # Stance: straight back from +L to -L, dipping by the penetration depth at mid-stance.
         stance_x = length * (1.0 - 2.0 * stance_s)
-        stance_z = -penetration * np.cos(np.pi * stance_x / (2.0 * length)) if length > 0 else -penetration
+        dip = np.cos(np.pi * stance_x / (2.0 * length)) if length > 0 else np.ones_like(stance_x)
         # Swing: the Bezier curve from -L to +L.
         basis = bernstein(swing_s)
         swing_x = length * (basis @ SWING_X)
-        swing_z = clearance * (basis @ SWING_Z) / _SWING_Z_PEAK
-        offsets = np.zeros((len(self.offsets), 3))
-        offsets[:, 0] = np.where(state.in_stance, stance_x, swing_x)
-        offsets[:, 2] = np.where(state.in_stance, stance_z, swing_z)
+        return GaitFrame(
+            phases=tuple(state.phases.tolist()),
+            in_stance=tuple(state.in_stance.tolist()),
+            x=tuple(np.where(state.in_stance, stance_x, swing_x).tolist()),
+            stance_dip=tuple(dip.tolist()),
+            swing_lift=tuple((basis @ SWING_Z).tolist()),
+        )
+
+    @staticmethod
+    def offsets_of(frame: GaitFrame, clearance: float, penetration: float) -> np.ndarray:
+        """``(4, 3)`` foot displacements of ``frame`` at this clearance and penetration depth."""
+        offsets = np.zeros((len(frame.x), 3))
+        offsets[:, 0] = frame.x
+        offsets[:, 2] = frame.heights(clearance, penetration)
         return offsets

@@ -8,6 +8,8 @@ negative angles. All functions work on arrays of shape ``(legs, 3)`` at once.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -47,8 +49,56 @@ def inverse_kinematics(
     # Two-link planar leg in (x, z_leg); clamp the reach so arccos stays defined.
     reach_sq = x * x + z_leg * z_leg
     cos_knee = (reach_sq - thigh**2 - calf**2) / (2 * thigh * calf)
-    q2 = -np.arccos(np.clip(cos_knee, -1.0, 1.0))
+    # min/max rather than np.clip: the same values, at a fraction of clip's call overhead.
+    q2 = -np.arccos(np.minimum(np.maximum(cos_knee, -1.0), 1.0))
     k1 = thigh + calf * np.cos(q2)
     k2 = calf * np.sin(q2)
     q1 = np.arctan2(-x, -z_leg) - np.arctan2(k2, k1)
-    return np.stack([q0, q1, q2], axis=1)
+    angles = np.empty((len(q0), 3))
+    angles[:, 0], angles[:, 1], angles[:, 2] = q0, q1, q2
+    return angles
+
+
+class LegIK:
+    """:func:`inverse_kinematics` for one robot's legs, on flat lists of Python floats.
+
+    The control loop solves four legs 100 times a simulated second, where NumPy's per-call cost on
+    (4, 3) arrays was a fifth of the non-physics time. This does the arithmetic on floats and calls
+    NumPy only for ``arctan2`` and ``arccos``, in two batches: NumPy's versions of those two differ
+    from ``math``'s in the last bit for about 8% of inputs, and this must give exactly the angles
+    :func:`inverse_kinematics` gives (``tests/unit/test_kinematics.py``), so that a speed-up never
+    changes a simulated walk. Every other operation is the same IEEE operation in the same order.
+    """
+
+    def __init__(self, lateral_offsets: np.ndarray, thigh: float, calf: float) -> None:
+        self.lateral = [float(v) for v in lateral_offsets]
+        self.lateral_sq = [float(v) for v in np.asarray(lateral_offsets, dtype=float) ** 2]
+        self.thigh, self.calf = float(thigh), float(calf)
+        self._thigh_sq = self.thigh**2
+        self._calf_sq = self.calf**2
+        self._two_thigh_calf = 2 * self.thigh * self.calf
+
+    def angles(self, feet: list[float]) -> list[float]:
+        """Joint angles ``[q0, q1, q2]`` per leg, flat, for foot positions ``[x, y, z]`` per leg, flat."""
+        xs, ys, zs = feet[0::3], feet[1::3], feet[2::3]
+        z_legs = [
+            -math.sqrt(max(y * y + z * z - sq, 1e-8))
+            for y, z, sq in zip(ys, zs, self.lateral_sq, strict=True)
+        ]
+        cos_knee = [
+            min(max((x * x + zl * zl - self._thigh_sq - self._calf_sq) / self._two_thigh_calf, -1.0), 1.0)
+            for x, zl in zip(xs, z_legs, strict=True)
+        ]
+        q2 = (-np.arccos(cos_knee)).tolist()
+        first = np.arctan2(
+            [*zs, *z_legs, *(-x for x in xs)], [*ys, *self.lateral, *(-zl for zl in z_legs)]
+        ).tolist()
+        knee = np.arctan2(
+            [self.calf * math.sin(q) for q in q2], [self.thigh + self.calf * math.cos(q) for q in q2]
+        ).tolist()
+        n = len(self.lateral)
+        out: list[float] = []
+        for leg in range(n):
+            q0 = first[leg] - first[n + leg]
+            out += ((q0 + math.pi) % (2 * math.pi) - math.pi, first[2 * n + leg] - knee[leg], q2[leg])
+        return out

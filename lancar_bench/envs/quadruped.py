@@ -15,7 +15,7 @@ from gymnasium import spaces
 
 from lancar_bench.envs.bullet import BulletWorld, pybullet
 from lancar_bench.envs.gait import TrotGait
-from lancar_bench.envs.kinematics import inverse_kinematics
+from lancar_bench.envs.kinematics import LegIK, inverse_kinematics
 from lancar_bench.envs.robot_spec import NUM_LEGS, RobotSpec, load_robot_spec
 from lancar_bench.terrain import Terrain, contact_dynamics
 
@@ -24,6 +24,7 @@ GRAVITY = 9.81
 ACTION_DIM = 14
 OBS_DIM = 16
 REWARD_TERMS = ("distance", "progress", "roll_pitch", "body_rates", "drift")
+_REWARD_KEYS = tuple(f"reward_{term}" for term in REWARD_TERMS)  # their names in ``info``
 REWARD_MODES: dict[str, dict[str, float]] = tomllib.loads(
     (resources.files("lancar_bench.envs") / "rewards.toml").read_text()
 )
@@ -133,6 +134,7 @@ class QuadrupedEnv(gym.Env):
         self.reward_mode = reward_mode
         weights = REWARD_MODES[reward_mode]
         self.reward_weights = {term: float(weights.get(term, 0.0)) for term in REWARD_TERMS}
+        self._weights = tuple(self.reward_weights.values())  # in REWARD_TERMS order
         self.physics_substeps = int(physics_substeps)
         self.solver_iterations = int(solver_iterations)
         self.obs_noise_std = float(obs_noise_std)
@@ -147,16 +149,25 @@ class QuadrupedEnv(gym.Env):
         high[OBS_SLICES["angular_velocity"]] = GYRO_RANGE
         high[OBS_SLICES["linear_acceleration"]] = ACCEL_RANGE
         low = -high
-        self._imu_low, self._imu_high = low[_IMU].copy(), high[_IMU].copy()
         low[OBS_SLICES["leg_phases"]] = 0.0
         high[OBS_SLICES["leg_phases"]] = 1.0
         low[OBS_SLICES["foot_contacts"]] = 0.0
         high[OBS_SLICES["foot_contacts"]] = 1.0
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        # Readings are clipped to these: the IMU saturates, phases stay below 1 in float32.
+        self._clip_low = np.full(OBS_DIM, -np.inf, dtype=np.float32)
+        self._clip_high = np.full(OBS_DIM, np.inf, dtype=np.float32)
+        self._clip_low[_IMU], self._clip_high[_IMU] = low[_IMU], high[_IMU]
+        self._clip_high[OBS_SLICES["leg_phases"]] = _BELOW_ONE
+        self._filter_keep = 1.0 - self.action_filter
+        self._cos_max_tilt = math.cos(self.spec_robot.max_tilt)
 
         self.gait = TrotGait(self.spec_robot.gait)
         self._lateral_offsets = self.spec_robot.lateral_signs * self.spec_robot.hip_offset
         self._nominal_feet = self.spec_robot.nominal_feet()
+        self._nominal_rows = [tuple(row) for row in self._nominal_feet.tolist()]
+        spec = self.spec_robot
+        self._ik = LegIK(self._lateral_offsets, spec.thigh_length, spec.calf_length)
         self._client: BulletWorld | None = None
         self.terrain = self.default_terrain
 
@@ -193,8 +204,7 @@ class QuadrupedEnv(gym.Env):
         limits = np.array([client.getJointInfo(self._robot, j)[8:10] for j in self._joints])
         unlimited = limits[:, 0] > limits[:, 1]  # PyBullet's way of saying "continuous joint"
         limits[unlimited] = (-np.inf, np.inf)
-        self._joint_low = limits[:, 0].reshape(NUM_LEGS, 3)
-        self._joint_high = limits[:, 1].reshape(NUM_LEGS, 3)
+        self._joint_low, self._joint_high = limits[:, 0].tolist(), limits[:, 1].tolist()
         self._foot_index = {link: leg for leg, link in enumerate(self._feet)}
         for joint, angle in zip(self._joints, standing.ravel(), strict=True):
             client.resetJointState(self._robot, joint, angle)
@@ -216,9 +226,12 @@ class QuadrupedEnv(gym.Env):
     def _stand_angles(self) -> np.ndarray:
         return self._leg_angles(self._nominal_feet)
 
-    def _command(self, angles: np.ndarray) -> None:
-        angles = np.minimum(np.maximum(angles, self._joint_low), self._joint_high)
-        self.joint_targets = angles.ravel().tolist()
+    def _command(self, angles: list[float]) -> None:
+        """Send the 12 joint angles (leg by leg), clipped to the joint limits, as position targets."""
+        self.joint_targets = [
+            min(max(angle, low), high)
+            for angle, low, high in zip(angles, self._joint_low, self._joint_high, strict=True)
+        ]
         self._client.setJointMotorControlArray(
             self._robot,
             self._joints,
@@ -255,95 +268,122 @@ class QuadrupedEnv(gym.Env):
             for joint, angle in zip(self._joints, standing.ravel(), strict=True):
                 client.resetJointState(self._robot, joint, angle)
         # Let the robot settle onto this ground before the gait starts.
-        self._command(standing)
+        self._command(standing.ravel().tolist())
         for _ in range(int(0.2 / CONTROL_DT) * self.physics_substeps):
             client.stepSimulation()
         self._steps = 0
-        self._filtered_action = np.zeros(ACTION_DIM)
-        self._gait_state = self.gait.state(0.0)
+        self._filtered_action = [0.0] * ACTION_DIM
+        self._gait_frame = self.gait.frame(0.0)
         self._terrain_values = self.terrain.as_dict()
         pos, _ = client.getBasePositionAndOrientation(self._robot)
-        self._origin = np.array(pos)
-        self._last_pos = self._origin.copy()
-        lin, _ = client.getBaseVelocity(self._robot)
-        self._last_velocity = np.array(lin)
+        self._origin = self._last_pos = pos
+        self._last_velocity, _ = client.getBaseVelocity(self._robot)
         obs, _ = self._observe()
-        return obs, self._info(pos, fell=False, terms=dict.fromkeys(REWARD_TERMS, 0.0))
+        return obs, self._info(pos, fell=False, weighted=[0.0] * len(REWARD_TERMS))
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Advance 0.01 s: modulate the gait with ``action``, run the physics, score the step."""
         if self._client is None:
             raise RuntimeError("call reset() before step()")
-        spec, scale = self.spec_robot, self.spec_robot.action
-        a = np.minimum(np.maximum(np.asarray(action, dtype=float).reshape(ACTION_DIM), -1.0), 1.0)
+        # The loop works on Python floats, not small arrays: NumPy's per-call cost on (4, 3)
+        # arrays was most of the non-physics time. Each float operation is the IEEE operation
+        # the array version did, in the same order, so the walk is the same to the last bit.
+        values = np.asarray(action, dtype=float).reshape(ACTION_DIM).tolist()
+        alpha, keep = self.action_filter, self._filter_keep
         # First-order low-pass on the commands, as the actuators' bandwidth would be (see docstring).
-        a = self._filtered_action = (
-            self.action_filter * a + (1.0 - self.action_filter) * self._filtered_action
-        )
-        clearance = max(0.0, spec.gait.clearance_height + a[0] * scale.clearance_scale)
-        penetration = max(0.0, spec.gait.penetration_depth + a[1] * scale.penetration_scale)
-        feet = self._nominal_feet + self.gait.foot_offsets_at(self._gait_state, clearance, penetration)
-        feet += a[2:].reshape(NUM_LEGS, 3) * scale.residual_scale
-        self._command(self._leg_angles(feet))
+        a = self._filtered_action = [
+            alpha * min(max(v, -1.0), 1.0) + keep * last
+            for v, last in zip(values, self._filtered_action, strict=True)
+        ]
+        self._command(self._ik.angles(self._foot_targets(a)))
         client = self._client
         for _ in range(self.physics_substeps):
             client.stepSimulation()
         self._steps += 1
-        self._gait_state = self.gait.state(self._steps * CONTROL_DT)  # no accumulated rounding
+        self._gait_frame = self.gait.frame(self._steps * CONTROL_DT)  # no accumulated rounding
 
         obs, (pos, rotation, body_rates) = self._observe()
-        roll, pitch = float(obs[0]), float(obs[1])
-        terms = {
-            "distance": pos[0] - self._origin[0],
-            "progress": (pos[0] - self._last_pos[0]) / CONTROL_DT,
-            "roll_pitch": -(abs(roll) + abs(pitch)),
-            "body_rates": -(abs(body_rates[0]) + abs(body_rates[1])),
-            "drift": -abs(pos[1] - self._last_pos[1]) / CONTROL_DT,
-        }
-        weighted = {term: self.reward_weights[term] * value for term, value in terms.items()}
-        reward = float(sum(weighted.values()))
-        self._last_pos = np.array(pos)
+        roll, pitch = obs[:2].tolist()
+        last = self._last_pos
+        terms = (  # in REWARD_TERMS order
+            pos[0] - self._origin[0],
+            (pos[0] - last[0]) / CONTROL_DT,
+            -(abs(roll) + abs(pitch)),
+            -(abs(body_rates[0]) + abs(body_rates[1])),
+            -abs(pos[1] - last[1]) / CONTROL_DT,
+        )
+        weighted = [weight * value for weight, value in zip(self._weights, terms, strict=True)]
+        reward = float(sum(weighted))
+        self._last_pos = pos
         # rotation[8] is the world-z component of the body's up axis: cos(tilt).
-        fell = bool(rotation[8] < math.cos(spec.max_tilt) or pos[2] < spec.min_height)
-        if not np.all(np.isfinite(obs)):
+        fell = rotation[8] < self._cos_max_tilt or pos[2] < self.spec_robot.min_height
+        if not math.isfinite(obs.sum()):  # bounded readings: the float32 sum is finite unless one is NaN
             raise FloatingPointError(f"simulation diverged on terrain {self.terrain}")
         return obs, reward, fell, False, self._info(pos, fell, weighted)
 
-    def _observe(self) -> tuple[np.ndarray, tuple[Any, tuple[float, ...], np.ndarray]]:
+    def _foot_targets(self, a: list[float]) -> list[float]:
+        """Foot positions (x, y, z per leg, flat): the gait's at this step, modulated by action ``a``."""
+        gait, scale, frame = self.spec_robot.gait, self.spec_robot.action, self._gait_frame
+        clearance = max(0.0, gait.clearance_height + a[0] * scale.clearance_scale)
+        penetration = max(0.0, gait.penetration_depth + a[1] * scale.penetration_scale)
+        heights = frame.heights(clearance, penetration)
+        sx, sy, sz = scale.residual_scale
+        feet: list[float] = []
+        for leg, (nx, ny, nz) in enumerate(self._nominal_rows):
+            r = 2 + 3 * leg  # this leg's (x, y, z) residuals in the action
+            feet += (
+                (nx + frame.x[leg]) + a[r] * sx,
+                (ny + 0.0) + a[r + 1] * sy,
+                (nz + heights[leg]) + a[r + 2] * sz,
+            )
+        return feet
+
+    def _observe(self) -> tuple[np.ndarray, tuple[Any, tuple[float, ...], list[float]]]:
         client = self._client
         pos, orn = client.getBasePositionAndOrientation(self._robot)
         lin, ang = client.getBaseVelocity(self._robot)
         rotation = client.getMatrixFromQuaternion(orn)
         world_to_body = np.array(rotation).reshape(3, 3).T
         roll, pitch, _ = client.getEulerFromQuaternion(orn)
-        velocity = np.array(lin)
-        specific_force = (velocity - self._last_velocity) / CONTROL_DT + (0.0, 0.0, GRAVITY)
-        self._last_velocity = velocity
-        body_rates = world_to_body @ np.array(ang)
-        contacts = np.zeros(NUM_LEGS)
+        last = self._last_velocity
+        specific_force = [
+            (lin[0] - last[0]) / CONTROL_DT + 0.0,
+            (lin[1] - last[1]) / CONTROL_DT + 0.0,
+            (lin[2] - last[2]) / CONTROL_DT + GRAVITY,
+        ]
+        self._last_velocity = lin
+        body_rates = (world_to_body @ np.array(ang)).tolist()
+        contacts = [0.0] * NUM_LEGS
         for point in client.getContactPoints(bodyA=self._robot, bodyB=self._ground):
             leg = self._foot_index.get(point[3])
             if leg is not None:
                 contacts[leg] = 1.0
-        obs = np.empty(OBS_DIM, dtype=np.float32)
-        obs[0:2] = roll, pitch
-        obs[OBS_SLICES["angular_velocity"]] = body_rates
-        obs[OBS_SLICES["linear_acceleration"]] = world_to_body @ specific_force
-        obs[OBS_SLICES["leg_phases"]] = np.minimum(self._gait_state.phases, _BELOW_ONE)
-        obs[OBS_SLICES["foot_contacts"]] = contacts
+        obs = np.array(
+            [
+                roll,
+                pitch,
+                *body_rates,
+                *(world_to_body @ specific_force).tolist(),
+                *self._gait_frame.phases,
+                *contacts,
+            ],
+            dtype=np.float32,
+        )
         if self.obs_noise_std > 0:
             obs[_IMU] += self.np_random.normal(0.0, self.obs_noise_std, 8).astype(np.float32)
-        obs[_IMU] = np.minimum(np.maximum(obs[_IMU], self._imu_low), self._imu_high)
+        np.maximum(obs, self._clip_low, out=obs)
+        np.minimum(obs, self._clip_high, out=obs)
         return obs, (pos, rotation, body_rates)
 
-    def _info(self, pos: Any, fell: bool, terms: Mapping[str, float]) -> dict[str, Any]:
+    def _info(self, pos: Any, fell: bool, weighted: list[float]) -> dict[str, Any]:
+        """The step's info; ``weighted``: the weighted reward terms in REWARD_TERMS order."""
         info: dict[str, Any] = {
-            "distance": float(pos[0] - self._origin[0]),
-            "drift": float(abs(pos[1] - self._origin[1])),
+            "distance": pos[0] - self._origin[0],
+            "drift": abs(pos[1] - self._origin[1]),
             "fell": fell,
             "terrain": dict(self._terrain_values),
         }
-        info.update({f"reward_{term}": float(value) for term, value in terms.items()})
+        info.update(zip(_REWARD_KEYS, weighted, strict=True))
         return info
 
     def render(self) -> np.ndarray | None:

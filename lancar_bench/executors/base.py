@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import heapq
+import itertools
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -10,11 +12,39 @@ from typing import Any
 
 @dataclass(frozen=True)
 class Task:
-    """A call to run somewhere: ``function(*args)``; ``function`` is module-level (picklable)."""
+    """A call to run somewhere: ``function(*args)``; ``function`` is module-level (picklable).
+
+    ``cost``: the estimated seconds it takes (:mod:`lancar_bench.scheduling`); executors start the
+    costliest waiting task first.
+    """
 
     key: str
     function: Callable[..., Any]
     args: tuple[Any, ...] = ()
+    cost: float = 0.0
+
+
+class TaskQueue:
+    """Tasks waiting for a worker: the costliest first, equal costs in the order they came."""
+
+    def __init__(self) -> None:
+        self._heap: list[tuple[float, int, Task]] = []
+        self._order = itertools.count()
+
+    def __len__(self) -> int:
+        return len(self._heap)
+
+    def push(self, task: Task) -> None:
+        """Add ``task``."""
+        heapq.heappush(self._heap, (-task.cost, next(self._order), task))
+
+    def pop(self) -> Task:
+        """Remove and return the costliest task."""
+        return heapq.heappop(self._heap)[2]
+
+    def clear(self) -> None:
+        """Drop every waiting task."""
+        self._heap.clear()
 
 
 @dataclass(frozen=True)

@@ -13,11 +13,10 @@ import multiprocessing
 import signal
 import sys
 import traceback
-from collections import deque
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
-from lancar_bench.executors.base import Executor, Finished, Task
+from lancar_bench.executors.base import Executor, Finished, Task, TaskQueue
 
 PR_SET_PDEATHSIG = 1
 # Imported once by the forkserver, so that each task starts with them loaded (torch alone is ~1 s).
@@ -71,7 +70,7 @@ class LocalExecutor(Executor):
         self.workers = max(1, int(workers))
         self.context = multiprocessing.get_context("forkserver")
         self.context.set_forkserver_preload(PRELOAD)
-        self.queue: deque[Task] = deque()
+        self.queue = TaskQueue()
         self.running: dict[Connection, tuple[Task, Any]] = {}
 
     @property
@@ -80,12 +79,12 @@ class LocalExecutor(Executor):
         return len(self.queue) + len(self.running)
 
     def submit(self, task: Task) -> None:
-        """Queue ``task``; it starts when a worker is free."""
-        self.queue.append(task)
+        """Queue ``task``; it starts when a worker is free (the costliest waiting task first)."""
+        self.queue.push(task)
 
     def _launch(self) -> None:
         while self.queue and len(self.running) < self.workers:
-            task = self.queue.popleft()
+            task = self.queue.pop()
             receiver, sender = self.context.Pipe(duplex=False)
             process = self.context.Process(
                 target=_worker, args=(sender, task.function, task.args), name=f"lancar-bench {task.key}"

@@ -17,7 +17,9 @@ a local instance for the run and stops it at the end, kept to loopback and to th
   are kept in ``<run>/logs/ray/`` afterwards; the rest of the session is deleted.
 
 Workers that die are reported as such (``worker_died``) and retried by the runner; Ray's own
-retries are off so that one policy holds for both executors.
+retries are off so that one policy holds for both executors. Tasks wait in the executor's own
+queue, costliest first, and only as many run as there are CPUs (the local instance's ``workers``,
+or the cluster's CPUs when it was joined): Ray would otherwise start them in submission order.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from lancar_bench.errors import LancarError
-from lancar_bench.executors.base import Executor, Finished, Task
+from lancar_bench.executors.base import Executor, Finished, Task, TaskQueue
 
 LOOPBACK = "127.0.0.1"
 SOCKET_PATH_BUDGET = 40  # characters left for the temp dir before Ray's session/socket suffix
@@ -76,6 +78,8 @@ class RayExecutor(Executor):
         self.run_folder = Path(run_folder).resolve()
         self.address = address
         self.refs: dict[Any, Task] = {}
+        self.waiting = TaskQueue()
+        self.slots = self.workers
         self.ray: Any = None
         self._saved_environment: dict[str, str | None] = {}
         self._link: Path | None = None
@@ -112,6 +116,7 @@ class RayExecutor(Executor):
                 ray.init(address=self.address, log_to_driver=False, configure_logging=False)
             except Exception as error:  # Ray raises ConnectionError, ValueError, RuntimeError ...
                 raise LancarError(f"cannot connect to the Ray cluster at {self.address!r}: {error}") from None
+            self.slots = max(1, int(ray.cluster_resources().get("CPU", self.workers)))
             self._started = True
             return
         ray.init(
@@ -160,6 +165,7 @@ class RayExecutor(Executor):
         if self.ray is not None and self.ray.is_initialized():
             self.ray.shutdown()
         self.refs.clear()
+        self.waiting.clear()
         for key, value in self._saved_environment.items():
             if value is None:
                 os.environ.pop(key, None)
@@ -197,14 +203,20 @@ class RayExecutor(Executor):
     @property
     def pending(self) -> int:
         """Tasks submitted and not yet collected."""
-        return len(self.refs)
+        return len(self.waiting) + len(self.refs)
 
     def submit(self, task: Task) -> None:
-        """Submit ``task`` as a Ray task asking for one CPU."""
-        self.refs[self._remote.remote(task.function, *task.args)] = task
+        """Queue ``task``; it becomes a Ray task asking for one CPU when a CPU is free."""
+        self.waiting.push(task)
+
+    def _dispatch(self) -> None:
+        while self.waiting and len(self.refs) < self.slots:
+            task = self.waiting.pop()
+            self.refs[self._remote.remote(task.function, *task.args)] = task
 
     def wait(self) -> list[Finished]:
-        """Block until at least one task has ended."""
+        """Start what fits, then block until at least one task has ended."""
+        self._dispatch()
         if not self.refs:
             return []
         ready, _ = self.ray.wait(list(self.refs), num_returns=1)

@@ -54,3 +54,21 @@ def test_unknown_names_and_keys_are_clear_errors():
         resolve_config("ars", "none", hyperparameters={"n_deltas": 8})
     with pytest.raises(LancarError, match="n_top must be a number"):
         merge_hyperparameters({"n_top": 8}, {"n_top": "eight"}, "--hp")
+
+
+def test_the_observation_scaler_is_vecnormalizes_formula_to_the_last_bit():
+    import numpy as np
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from lancar_bench.backbones.normalise import ObservationScaler
+
+    rng = np.random.default_rng(0)
+    mean, var = rng.normal(size=41), rng.uniform(0.0, 4.0, 41)
+    scaler = ObservationScaler(mean, var, epsilon=1e-8, clip=10.0)
+    normaliser = VecNormalize.__new__(VecNormalize)  # only its formula is used
+    normaliser.epsilon, normaliser.clip_obs = 1e-8, 10.0
+    rms = type("Stats", (), {"mean": mean, "var": var})()
+    for _ in range(100):
+        observation = rng.normal(0.0, 30.0, 41).astype(np.float32)
+        expected = normaliser._normalize_obs(observation, rms).astype(np.float32)
+        np.testing.assert_array_equal(scaler(observation), expected)

@@ -7,6 +7,7 @@ import pytest
 
 from lancar_bench.errors import LancarError
 from lancar_bench.executors import Task, make_executor
+from lancar_bench.executors.base import TaskQueue
 from lancar_bench.executors.local import LocalExecutor, exit_description
 
 
@@ -51,6 +52,25 @@ def test_the_local_executor_runs_at_most_workers_tasks_at_once():
     assert len(executor.running) == 2 and executor.pending == 5
     assert {r.value for r in drain(executor).values()} == {0, 2, 4, 6, 8}
     executor.stop()
+
+
+def test_the_queue_gives_the_costliest_task_first_and_equal_costs_in_order():
+    queue = TaskQueue()
+    for key, cost in [("eval-a", 60.0), ("ars", 1800.0), ("eval-b", 60.0), ("sac", 9000.0), ("free", 0.0)]:
+        queue.push(Task(key, double, (1,), cost=cost))
+    assert [queue.pop().key for _ in range(len(queue))] == ["sac", "ars", "eval-a", "eval-b", "free"]
+
+
+def test_the_local_executor_starts_the_longest_waiting_task_first():
+    executor = LocalExecutor(1)
+    for key, cost in [("short", 1.0), ("long", 100.0), ("middle", 10.0)]:
+        executor.submit(Task(key, double, (1,), cost=cost))
+    started = []
+    while executor.pending:
+        executor._launch()
+        started += [task.key for task, _ in executor.running.values() if task.key not in started]
+        executor.wait()
+    assert started == ["long", "middle", "short"]
 
 
 def test_exit_descriptions_name_the_signal():

@@ -47,3 +47,30 @@ def test_stance_sweeps_back_and_swing_returns_continuously(gait):
 def test_zero_clearance_and_penetration_keeps_the_foot_on_the_nominal_plane(gait):
     _, offsets = offsets_over_a_cycle(gait, clearance=0.0, penetration=0.0)
     np.testing.assert_allclose(offsets[:, :, 2], 0.0, atol=1e-12)
+
+
+def array_offsets(gait, time, clearance, penetration):
+    """The array formula the cached frames replaced, kept here as the reference."""
+    from lancar_bench.envs.gait import _SWING_Z_PEAK, SWING_X, SWING_Z, bernstein
+
+    state, length = gait.state(time), gait.spec.step_length
+    stance_s = np.clip(state.phases / gait.duty, 0.0, 1.0)
+    swing_s = np.clip((state.phases - gait.duty) / (1.0 - gait.duty), 0.0, 1.0)
+    stance_x = length * (1.0 - 2.0 * stance_s)
+    stance_z = -penetration * np.cos(np.pi * stance_x / (2.0 * length))
+    basis = bernstein(swing_s)
+    offsets = np.zeros((4, 3))
+    offsets[:, 0] = np.where(state.in_stance, stance_x, length * (basis @ SWING_X))
+    offsets[:, 2] = np.where(state.in_stance, stance_z, clearance * (basis @ SWING_Z) / _SWING_Z_PEAK)
+    return offsets
+
+
+def test_cached_frames_give_exactly_the_array_formulas_offsets(gait):
+    rng = np.random.default_rng(0)
+    for step in range(300):
+        time = step * 0.01  # the control loop's instants
+        clearance, penetration = rng.uniform(0.0, 0.1), rng.uniform(0.0, 0.02)
+        for frame in (gait.frame(time), gait.frame(time)):  # computed, then from the cache
+            cached = gait.offsets_of(frame, clearance, penetration)
+            assert cached.tolist() == array_offsets(gait, time, clearance, penetration).tolist()
+            assert list(frame.phases) == gait.state(time).phases.tolist()

@@ -3,7 +3,7 @@ import pybullet_data
 import pytest
 
 from lancar_bench.envs.bullet import BulletWorld
-from lancar_bench.envs.kinematics import forward_kinematics, inverse_kinematics
+from lancar_bench.envs.kinematics import LegIK, forward_kinematics, inverse_kinematics
 from lancar_bench.envs.robot_spec import available_robots, load_robot_spec
 
 
@@ -63,3 +63,18 @@ def test_spec_geometry_matches_pybullets_own_forward_kinematics(robot):
             np.testing.assert_allclose(actual - origin - spec.hip_positions[leg], predicted[leg], atol=1e-4)
     finally:
         world.disconnect()
+
+
+@pytest.mark.parametrize("robot", available_robots())
+def test_leg_ik_on_floats_gives_exactly_the_array_versions_angles(robot):
+    """The control loop's float IK must not change a walk: equal to the last bit, reachable or not."""
+    spec = load_robot_spec(robot)
+    offsets = spec.lateral_signs * spec.hip_offset
+    solver = LegIK(offsets, spec.thigh_length, spec.calf_length)
+    rng = np.random.default_rng(3)
+    nominal = spec.nominal_feet()
+    for spread in (0.01, 0.08, 0.5):  # near the stance, across the workspace, far out of reach
+        for _ in range(300):
+            feet = nominal + rng.normal(0.0, spread, nominal.shape)
+            expected = inverse_kinematics(feet, offsets, spec.thigh_length, spec.calf_length).ravel()
+            assert solver.angles(feet.ravel().tolist()) == expected.tolist()

@@ -1,0 +1,132 @@
+"""ARS with its candidates rolled out in a plain loop: sb3-contrib's update, at the env's own pace.
+
+sb3-contrib evaluates each candidate with ``evaluate_policy`` through the VecNormalize and
+DummyVecEnv stack: per step a torch ``predict``, a running-statistics update and a deep copy of the
+step's info dict, and two resets per candidate (the VecEnv's auto-reset, then ``evaluate_policy``'s
+own). That cost ARS about 40% of its training time next to the bare env loop
+(``benchmarks/training_throughput.py``). Here a candidate episode is one reset and a loop of env
+steps calling the linear policy directly; the update itself (directions, top-b selection, step size) is
+sb3-contrib's, untouched.
+
+Observation statistics follow ARS V2 (Mania et al. 2018): one snapshot of the running mean and
+variance normalises every candidate of an update, so +delta and -delta of a direction see the same
+normaliser, and the update's observations are merged into the statistics after it. (Through
+VecNormalize they changed at every step, and a candidate's -delta saw statistics that included its
++delta's episode.) Only the single-process path runs here; with evaluation workers
+(``n_envs`` > 1) sb3-contrib's ``AsyncEval`` rolls out as before.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import torch as th
+from sb3_contrib import ARS
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.monitor import Monitor
+
+from lancar_bench.backbones.normalise import ObservationScaler
+
+Actor = Callable[[np.ndarray], np.ndarray]
+
+
+class LinearActor:
+    """SB3's deterministic ``predict`` of sb3-contrib's ``LinearPolicy``, without its per-call overhead.
+
+    The same ``F.linear`` on a batch of one in float32 and the same clip to the action box, so the
+    actions are SB3's to the last bit (a NumPy product differs in the last bit, and the simulation
+    turns that into a different walk); it skips SB3's conversions and checks (about 0.2 ms a step).
+    """
+
+    def __init__(self, weight: th.Tensor, low: np.ndarray, high: np.ndarray) -> None:
+        self.weight = weight.detach().clone()
+        self.low, self.high = np.asarray(low, np.float32), np.asarray(high, np.float32)
+
+    @classmethod
+    def of(cls, policy: Any) -> LinearActor | None:
+        """The actor of an ARS policy, or None when it is not a plain linear map (then use ``predict``)."""
+        layers = list(getattr(policy, "action_net", []))
+        linear = layers[0] if len(layers) == 1 else None
+        if not isinstance(linear, th.nn.Linear) or linear.bias is not None or policy.squash_output:
+            return None
+        space = policy.action_space
+        return cls(linear.weight, space.low, space.high)
+
+    def __call__(self, observation: np.ndarray) -> np.ndarray:
+        """The action for a normalised observation."""
+        with th.no_grad():
+            action = th.nn.functional.linear(th.from_numpy(observation)[None], self.weight)[0].numpy()
+        return np.clip(action, self.low, self.high)
+
+
+def policy_actor(policy: Any) -> Actor:
+    """A fast actor for ``policy`` where it is linear, else SB3's deterministic ``predict``."""
+    actor = LinearActor.of(policy)
+    if actor is not None:
+        return actor
+    return lambda observation: policy.predict(observation, deterministic=True)[0]
+
+
+class LoopARS(ARS):
+    """sb3-contrib's ARS whose single-process candidate evaluation is :func:`roll_out`."""
+
+    def evaluate_candidates(
+        self, candidate_weights: th.Tensor, callback: BaseCallback, async_eval: Any
+    ) -> th.Tensor:
+        """Each candidate's return over ``n_eval_episodes`` episodes (sb3-contrib's contract)."""
+        if async_eval is not None:
+            return super().evaluate_candidates(candidate_weights, callback, async_eval)
+        env, statistics, scale = self._rollout_env()
+        returns = th.zeros(self.pop_size, device=self.device)
+        train_policy = copy.deepcopy(self.policy)
+        self.ep_info_buffer = []
+        callback.on_rollout_start()
+        seen: list[np.ndarray] = []
+        for index in range(self.pop_size):
+            train_policy.load_from_vector(candidate_weights[index].cpu().numpy())
+            actor = policy_actor(train_policy)
+            rewards, lengths = [], []
+            for _ in range(self.n_eval_episodes):
+                episode_return, steps, observations = self._roll_out(env, actor, scale, callback)
+                rewards.append(episode_return)
+                lengths.append(steps)
+                seen.append(observations)
+            returns[index] = sum(rewards) + self.alive_bonus_offset * sum(lengths)
+            self._mimic_monitor_wrapper(rewards, lengths)
+        if statistics is not None:
+            statistics.update(np.concatenate(seen))
+        callback.on_rollout_end()
+        return returns
+
+    def _rollout_env(self) -> tuple[Any, Any, Callable[[np.ndarray], np.ndarray]]:
+        """The one training env (below the Monitor), its statistics and this update's scaling."""
+        normaliser = self.get_vec_normalize_env()
+        vec_env = normaliser.venv if normaliser is not None else self.env
+        env = vec_env.envs[0]
+        env = env.env if isinstance(env, Monitor) else env  # returns are summed here
+        if normaliser is None or not normaliser.norm_obs:
+            return env, None, lambda observation: observation
+        rms = normaliser.obs_rms
+        scaler = ObservationScaler(rms.mean, rms.var, normaliser.epsilon, normaliser.clip_obs)
+        return env, rms, scaler
+
+    def _roll_out(
+        self, env: Any, actor: Actor, scale: Callable[[np.ndarray], np.ndarray], callback: BaseCallback
+    ) -> tuple[float, int, np.ndarray]:
+        """One episode: its return, its length and the observations the policy acted on."""
+        observation, _ = env.reset()
+        seen = [observation]
+        total, steps = 0.0, 0
+        while True:
+            observation, reward, terminated, truncated, _ = env.step(actor(scale(observation)))
+            total += float(reward)
+            steps += 1
+            self.num_timesteps += 1
+            callback.on_step()
+            if terminated or truncated:
+                break
+            seen.append(observation)
+        return total, steps, np.asarray(seen)

@@ -1,0 +1,69 @@
+"""ARS's own candidate loop, checked in real trainings: resets, normaliser contents, the NumPy actor."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import torch as th
+
+from lancar_bench.backbones.ars_rollouts import LinearActor
+from lancar_bench.encoders.wrapper import ContextObservationWrapper
+from lancar_bench.training import load_agent, resolve_config, train
+
+
+def test_each_candidate_episode_is_one_reset_and_the_normaliser_holds_what_the_policy_acted_on(
+    tmp_path, monkeypatch
+):
+    resets, steps = [], []
+    original_reset, original_step = ContextObservationWrapper.reset, ContextObservationWrapper.step
+    monkeypatch.setattr(
+        ContextObservationWrapper, "reset", lambda self, **kw: resets.append(1) or original_reset(self, **kw)
+    )
+    monkeypatch.setattr(
+        ContextObservationWrapper, "step", lambda self, action: steps.append(1) or original_step(self, action)
+    )
+    config = resolve_config("ars", "embedding", preset="smoke", seed=1)  # 2 updates x 32 episodes x 50
+    folder = train(config, tmp_path / "agent")
+    episodes = 2 * 2 * config.hyperparameters["n_delta"]
+    assert len(steps) == config.train_steps == episodes * config.episode_steps
+    assert len(resets) == episodes + 1  # one per candidate episode, plus SB3's reset when learning starts
+    saved = json.loads((folder / "normaliser.json").read_text())
+    # RunningMeanStd starts at count 1e-4; SB3's first reset adds 1; each episode adds the
+    # observations its actions were chosen from: the reset one and the 49 non-terminal ones.
+    assert saved["count"] == 1e-4 + 1 + episodes * config.episode_steps
+
+
+def test_one_normaliser_snapshot_serves_a_whole_update(tmp_path, monkeypatch):
+    """+delta and -delta of a direction must see the same scaling (ARS V2's common normaliser)."""
+    from lancar_bench.backbones import ars_rollouts
+
+    snapshots = []
+    original = ars_rollouts.LoopARS._roll_out
+
+    def roll_out(self, env, actor, scale, callback):
+        snapshots.append((id(scale), self.get_vec_normalize_env().obs_rms.count))
+        return original(self, env, actor, scale, callback)
+
+    monkeypatch.setattr(ars_rollouts.LoopARS, "_roll_out", roll_out)
+    train(resolve_config("ars", "embedding", preset="smoke", seed=2), tmp_path / "agent")
+    first, second = snapshots[:32], snapshots[32:]
+    assert len({s for s, _ in first}) == 1 and len({s for s, _ in second}) == 1
+    assert first[0][0] != second[0][0]
+    assert {c for _, c in first} == {1 + 1e-4} and {c for _, c in second} == {1 + 1e-4 + 32 * 50}
+
+
+def test_the_fast_actor_gives_sb3s_actions_to_the_last_bit(tmp_path):
+    folder = train(resolve_config("ars", "oracle", preset="smoke", seed=0), tmp_path / "agent")
+    agent, _ = load_agent(folder)
+    policy = agent.model.policy
+    actor = LinearActor.of(policy)
+    assert actor is not None
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        observation = rng.normal(0.0, 3.0, policy.observation_space.shape).astype(np.float32)
+        with th.no_grad():
+            expected = policy.predict(observation, deterministic=True)[0]
+        np.testing.assert_array_equal(actor(observation), expected)
+        raw = rng.normal(0.0, 1.0, policy.observation_space.shape).astype(np.float32)
+        np.testing.assert_array_equal(agent.predict(raw), actor(agent.normalise(raw)))
