@@ -81,14 +81,14 @@ class LegIK:
     def angles(self, feet: list[float]) -> list[float]:
         """Joint angles ``[q0, q1, q2]`` per leg, flat, for foot positions ``[x, y, z]`` per leg, flat."""
         xs, ys, zs = feet[0::3], feet[1::3], feet[2::3]
-        z_legs = [
-            -math.sqrt(max(y * y + z * z - sq, 1e-8))
-            for y, z, sq in zip(ys, zs, self.lateral_sq, strict=True)
-        ]
+        # Comparisons, not min/max calls: the same values as np.maximum/np.clip, NaN included.
+        plane_sq = [y * y + z * z - sq for y, z, sq in zip(ys, zs, self.lateral_sq, strict=True)]
+        z_legs = [-math.sqrt(1e-8 if v < 1e-8 else v) for v in plane_sq]
         cos_knee = [
-            min(max((x * x + zl * zl - self._thigh_sq - self._calf_sq) / self._two_thigh_calf, -1.0), 1.0)
+            (x * x + zl * zl - self._thigh_sq - self._calf_sq) / self._two_thigh_calf
             for x, zl in zip(xs, z_legs, strict=True)
         ]
+        cos_knee = [-1.0 if c < -1.0 else 1.0 if c > 1.0 else c for c in cos_knee]
         q2 = (-np.arccos(cos_knee)).tolist()
         first = np.arctan2(
             [*zs, *z_legs, *(-x for x in xs)], [*ys, *self.lateral, *(-zl for zl in z_legs)]

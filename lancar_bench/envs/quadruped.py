@@ -228,8 +228,9 @@ class QuadrupedEnv(gym.Env):
 
     def _command(self, angles: list[float]) -> None:
         """Send the 12 joint angles (leg by leg), clipped to the joint limits, as position targets."""
+        # Comparisons, not min/max calls: the same values (NaN passes, as np.clip lets it) for less.
         self.joint_targets = [
-            min(max(angle, low), high)
+            low if angle < low else high if angle > high else angle
             for angle, low, high in zip(angles, self._joint_low, self._joint_high, strict=True)
         ]
         self._client.setJointMotorControlArray(
@@ -288,11 +289,14 @@ class QuadrupedEnv(gym.Env):
         # The loop works on Python floats, not small arrays: NumPy's per-call cost on (4, 3)
         # arrays was most of the non-physics time. Each float operation is the IEEE operation
         # the array version did, in the same order, so the walk is the same to the last bit.
-        values = np.asarray(action, dtype=float).reshape(ACTION_DIM).tolist()
+        if isinstance(action, np.ndarray) and action.shape == (ACTION_DIM,):
+            values = action.tolist()  # the float64 values np.asarray(action, float) would hold
+        else:
+            values = np.asarray(action, dtype=float).reshape(ACTION_DIM).tolist()
         alpha, keep = self.action_filter, self._filter_keep
         # First-order low-pass on the commands, as the actuators' bandwidth would be (see docstring).
         a = self._filtered_action = [
-            alpha * min(max(v, -1.0), 1.0) + keep * last
+            alpha * (-1.0 if v < -1.0 else 1.0 if v > 1.0 else v) + keep * last
             for v, last in zip(values, self._filtered_action, strict=True)
         ]
         self._command(self._ik.angles(self._foot_targets(a)))
