@@ -8,12 +8,14 @@ own). That cost ARS about 40% of its training time next to the bare env loop
 steps calling the linear policy directly; the update itself (directions, top-b selection, step size) is
 sb3-contrib's, untouched.
 
-Observation statistics follow ARS V2 (Mania et al. 2018): one snapshot of the running mean and
-variance normalises every candidate of an update, so +delta and -delta of a direction see the same
-normaliser, and the update's observations are merged into the statistics after it. (Through
-VecNormalize they changed at every step, and a candidate's -delta saw statistics that included its
-+delta's episode.) Only the single-process path runs here; with evaluation workers
-(``n_envs`` > 1) sb3-contrib's ``AsyncEval`` rolls out as before.
+Observation statistics are VecNormalize's, step by step and to the last bit: each observation the
+policy acts on first updates the running mean and variance, then is scaled by them. (A snapshot
+per update, tried first, scaled the whole first update by the statistics of one observation: every
+sensor arrived at ±10 and the first candidates fell.) What differs from ``evaluate_policy`` is the
+single reset per episode, so the statistics no longer count a second reset observation per
+candidate, nor the auto-reset observation that replaced each terminal one. Only the
+single-process path runs here; with evaluation workers (``n_envs`` > 1) sb3-contrib's
+``AsyncEval`` rolls out as before.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from sb3_contrib import ARS
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.monitor import Monitor
 
-from lancar_bench.backbones.normalise import ObservationScaler
+from lancar_bench.backbones.normalise import RunningScaler
 
 Actor = Callable[[np.ndarray], np.ndarray]
 
@@ -79,46 +81,39 @@ class LoopARS(ARS):
         """Each candidate's return over ``n_eval_episodes`` episodes (sb3-contrib's contract)."""
         if async_eval is not None:
             return super().evaluate_candidates(candidate_weights, callback, async_eval)
-        env, statistics, scale = self._rollout_env()
+        env, scale = self._rollout_env()
         returns = th.zeros(self.pop_size, device=self.device)
         train_policy = copy.deepcopy(self.policy)
         self.ep_info_buffer = []
         callback.on_rollout_start()
-        seen: list[np.ndarray] = []
         for index in range(self.pop_size):
             train_policy.load_from_vector(candidate_weights[index].cpu().numpy())
             actor = policy_actor(train_policy)
             rewards, lengths = [], []
             for _ in range(self.n_eval_episodes):
-                episode_return, steps, observations = self._roll_out(env, actor, scale, callback)
+                episode_return, steps = self._roll_out(env, actor, scale, callback)
                 rewards.append(episode_return)
                 lengths.append(steps)
-                seen.append(observations)
             returns[index] = sum(rewards) + self.alive_bonus_offset * sum(lengths)
             self._mimic_monitor_wrapper(rewards, lengths)
-        if statistics is not None:
-            statistics.update(np.concatenate(seen))
         callback.on_rollout_end()
         return returns
 
-    def _rollout_env(self) -> tuple[Any, Any, Callable[[np.ndarray], np.ndarray]]:
-        """The one training env (below the Monitor), its statistics and this update's scaling."""
+    def _rollout_env(self) -> tuple[Any, Callable[[np.ndarray], np.ndarray]]:
+        """The one training env (below the Monitor) and the observation scaling of training."""
         normaliser = self.get_vec_normalize_env()
         vec_env = normaliser.venv if normaliser is not None else self.env
         env = vec_env.envs[0]
         env = env.env if isinstance(env, Monitor) else env  # returns are summed here
         if normaliser is None or not normaliser.norm_obs:
-            return env, None, lambda observation: observation
-        rms = normaliser.obs_rms
-        scaler = ObservationScaler(rms.mean, rms.var, normaliser.epsilon, normaliser.clip_obs)
-        return env, rms, scaler
+            return env, lambda observation: observation
+        return env, RunningScaler(normaliser.obs_rms, normaliser.epsilon, normaliser.clip_obs)
 
     def _roll_out(
         self, env: Any, actor: Actor, scale: Callable[[np.ndarray], np.ndarray], callback: BaseCallback
-    ) -> tuple[float, int, np.ndarray]:
-        """One episode: its return, its length and the observations the policy acted on."""
+    ) -> tuple[float, int]:
+        """One episode: its return and its length."""
         observation, _ = env.reset()
-        seen = [observation]
         total, steps = 0.0, 0
         while True:
             observation, reward, terminated, truncated, _ = env.step(actor(scale(observation)))
@@ -128,5 +123,4 @@ class LoopARS(ARS):
             callback.on_step()
             if terminated or truncated:
                 break
-            seen.append(observation)
-        return total, steps, np.asarray(seen)
+        return total, steps

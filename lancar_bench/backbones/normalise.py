@@ -56,3 +56,22 @@ class ObservationScaler:
         scaled = (observation - self.mean) / self.std
         # min/max rather than np.clip: the same values at a fraction of the call overhead.
         return np.minimum(np.maximum(scaled, -self.clip), self.clip).astype(np.float32)
+
+
+class RunningScaler:
+    """VecNormalize's observation path in training: update the statistics with ``x``, then scale ``x``.
+
+    Bit for bit ``VecNormalize.step_wait`` with one env (``obs_rms.update`` of a batch of one is
+    ``update_from_moments(x, 0, 1)``), without the VecEnv around it.
+    """
+
+    def __init__(self, statistics: RunningMeanStd, epsilon: float, clip: float) -> None:
+        self.statistics, self.epsilon, self.clip = statistics, float(epsilon), float(clip)
+        self._no_spread = np.zeros(statistics.mean.shape)
+
+    def __call__(self, observation: np.ndarray) -> np.ndarray:
+        """Count ``observation`` in the statistics and return it scaled by them, float32."""
+        stats = self.statistics
+        stats.update_from_moments(observation, self._no_spread, 1)
+        scaled = (observation - stats.mean) / np.sqrt(stats.var + self.epsilon)
+        return np.minimum(np.maximum(scaled, -self.clip), self.clip).astype(np.float32)

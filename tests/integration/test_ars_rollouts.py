@@ -34,23 +34,26 @@ def test_each_candidate_episode_is_one_reset_and_the_normaliser_holds_what_the_p
     assert saved["count"] == 1e-4 + 1 + episodes * config.episode_steps
 
 
-def test_one_normaliser_snapshot_serves_a_whole_update(tmp_path, monkeypatch):
-    """+delta and -delta of a direction must see the same scaling (ARS V2's common normaliser)."""
-    from lancar_bench.backbones import ars_rollouts
+def test_the_running_scaler_is_vecnormalizes_training_path_to_the_last_bit():
+    import gymnasium as gym
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    snapshots = []
-    original = ars_rollouts.LoopARS._roll_out
+    from lancar_bench.backbones.normalise import RunningScaler
 
-    def roll_out(self, env, actor, scale, callback):
-        snapshots.append((id(scale), self.get_vec_normalize_env().obs_rms.count))
-        return original(self, env, actor, scale, callback)
-
-    monkeypatch.setattr(ars_rollouts.LoopARS, "_roll_out", roll_out)
-    train(resolve_config("ars", "embedding", preset="smoke", seed=2), tmp_path / "agent")
-    first, second = snapshots[:32], snapshots[32:]
-    assert len({s for s, _ in first}) == 1 and len({s for s, _ in second}) == 1
-    assert first[0][0] != second[0][0]
-    assert {c for _, c in first} == {1 + 1e-4} and {c for _, c in second} == {1 + 1e-4 + 32 * 50}
+    vec = VecNormalize(DummyVecEnv([lambda: gym.make("Pendulum-v1")]), norm_reward=False)
+    raw_env = gym.make("Pendulum-v1")
+    vec.seed(5)
+    scaler = RunningScaler(RunningMeanStd(shape=(3,)), vec.epsilon, vec.clip_obs)
+    expected = [vec.reset()[0]]
+    raw, _ = raw_env.reset(seed=5)
+    got = [scaler(raw)]
+    actions = np.random.default_rng(0).uniform(-2, 2, (150, 1)).astype(np.float32)
+    for action in actions:
+        expected.append(vec.step(action[None])[0][0])
+        raw, *_ = raw_env.step(action)
+        got.append(scaler(raw))
+    np.testing.assert_array_equal(np.array(got), np.array(expected))
 
 
 def test_the_fast_actor_gives_sb3s_actions_to_the_last_bit(tmp_path):
