@@ -207,8 +207,9 @@ def describe(
     """Print low-level descriptions for given, or sampled, terrain parameters."""
     from lancar_bench.context import normalise_levels
     from lancar_bench.language.describe import LLMDescriber, TemplateDescriber
+    from lancar_bench.language.training_sentences import sample_training_terrains, training_toml
     from lancar_bench.rollout import parse_terrain_assignments
-    from lancar_bench.scenarios import check_spoken, sample_training_terrains, training_toml
+    from lancar_bench.scenarios import check_spoken
 
     describers = {"template": TemplateDescriber, "llm": LLMDescriber}
     if describer not in describers:

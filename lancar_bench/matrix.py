@@ -14,6 +14,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from lancar_bench.errors import LancarError
+from lancar_bench.presets import check_preset
 
 DEFAULT_METHODS = ("none", "indexing", "embedding", "oracle")
 DEFAULT_BACKBONES = ("ars", "sac", "td3", "ppo")
@@ -114,7 +115,6 @@ def resolve_run_config(
 ) -> RunConfig:
     """Validate every name against the registry and the scenario; fill the defaults."""
     from lancar_bench.registry import load_scenario, resolve
-    from lancar_bench.training import check_preset
 
     pack = load_scenario(scenario)
     chosen_cases = split_names(cases) or [case.id for case in pack.cases]

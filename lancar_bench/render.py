@@ -6,10 +6,11 @@ from pathlib import Path
 
 import pandas as pd
 
+from lancar_bench.atomic import write_text_atomic
 from lancar_bench.errors import LancarError
 from lancar_bench.figures import load_curves, plot_aggregates, plot_training_curves
 from lancar_bench.report import normalise_results, summary_markdown, to_latex, to_markdown
-from lancar_bench.store import RunStore, write_text_atomic
+from lancar_bench.store import RunStore
 
 
 def write_tables(frame: pd.DataFrame, out_dir: Path, curves: pd.DataFrame | None = None) -> list[Path]:

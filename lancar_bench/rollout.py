@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from lancar_bench.atomic import atomic_path
 from lancar_bench.errors import LancarError
 from lancar_bench.terrain import PROPERTY_NAMES, Terrain
 
@@ -106,11 +105,5 @@ def write_gif(frames: Sequence[np.ndarray], path: Path, fps: float) -> None:
         raise LancarError(f"output {str(path)!r} must end in .gif")
     path.parent.mkdir(parents=True, exist_ok=True)
     images = [Image.fromarray(frame) for frame in frames]
-    handle, temporary = tempfile.mkstemp(suffix=".gif", dir=path.parent)
-    os.close(handle)
-    try:
+    with atomic_path(path, suffix=".gif") as temporary:
         images[0].save(temporary, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise

@@ -21,9 +21,10 @@ from typing import Any
 
 from lancar_bench.executors import Executor, Finished, Task, make_executor
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell, eval_cells, train_cells
+from lancar_bench.provenance import run_record
 from lancar_bench.run_lock import RunLock
 from lancar_bench.scheduling import evaluation_seconds, training_seconds
-from lancar_bench.store import RunStore, read_folder, run_record, write_folder
+from lancar_bench.store import RunStore, read_folder, write_folder
 from lancar_bench.timing import timing_record
 
 DEFAULT_RETRIES = 2

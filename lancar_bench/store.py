@@ -21,19 +21,14 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import subprocess
-import tempfile
-import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
+from lancar_bench.atomic import atomic_folder, write_text_atomic
 from lancar_bench.errors import LancarError
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell
-from lancar_bench.timing import host_description
 
 CONFIG_FILE = "config.json"
 EPISODES_FILE = "episodes.csv"
@@ -63,53 +58,6 @@ EPISODE_COLUMNS = (
     "level_damping",
     "config_hash",
 )
-
-
-def git_revision() -> str:
-    """The source tree's git commit (with ``-dirty`` for uncommitted changes), or ``unknown``."""
-    root = Path(__file__).resolve().parents[1]
-    try:
-        head = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10
-        )
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain"], cwd=root, capture_output=True, text=True, timeout=10
-        )
-    except (OSError, subprocess.TimeoutExpired):
-        return "unknown"
-    if head.returncode != 0:
-        return "unknown"
-    return head.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.chmod(temporary, 0o644)  # mkstemp makes files private; results are for sharing
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-
-
-@contextmanager
-def atomic_folder(final: Path) -> Iterator[Path]:
-    """A temporary folder beside ``final`` to fill; renamed to ``final`` on success, else deleted."""
-    final = Path(final)
-    final.parent.mkdir(parents=True, exist_ok=True)
-    partial = final.with_name(f".{final.name}.partial-{os.getpid()}")
-    shutil.rmtree(partial, ignore_errors=True)
-    partial.mkdir()
-    try:
-        yield partial
-        os.replace(partial, final)
-    except BaseException:
-        shutil.rmtree(partial, ignore_errors=True)
-        raise
 
 
 def read_folder(folder: Path) -> dict[str, bytes]:
@@ -268,29 +216,3 @@ class RunStore:
             return frame
         frame.to_parquet(self.root / "episodes.parquet", index=False)
         return frame
-
-
-def run_record(config: RunConfig, workers: int, run_id: str, executor: str = "local") -> dict[str, Any]:
-    """What ``config.json`` holds: the configuration, its hash, and what produced it (and where)."""
-    from lancar_bench.evaluation import evaluation_seeds
-    from lancar_bench.language.llm_client import default_cache_dir
-    from lancar_bench.training import PRESETS, package_versions
-
-    return {
-        "run_id": run_id,
-        "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-        "config": config.as_dict(),
-        "config_hash": config.config_hash,
-        "preset": PRESETS[config.preset],
-        "training_seeds": list(config.seeds),
-        "evaluation_seeds": evaluation_seeds(config.episodes, config.evaluation_seed_base),
-        "translator": {
-            "name": config.translator,
-            "cache": str(default_cache_dir()) if config.translator == "llm" else None,
-        },
-        "workers": workers,
-        "executor": executor,
-        "host": host_description(),
-        "git_revision": git_revision(),
-        "versions": package_versions(),
-    }

@@ -12,24 +12,23 @@ from __future__ import annotations
 
 import csv
 import json
-import platform
 import time
-import tomllib
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
-from importlib import metadata, resources
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 
+from lancar_bench.atomic import atomic_folder
 from lancar_bench.errors import LancarError
+from lancar_bench.presets import check_preset
+from lancar_bench.provenance import package_versions
 from lancar_bench.timing import timing_record
 
 CONFIG_FILE = "config.json"
 CURVE_FILE = "training_curve.csv"
 CURVE_COLUMNS = ("step", "episodes", "mean_episode_reward", "wall_seconds")
-PRESETS: dict[str, Any] = tomllib.loads((resources.files("lancar_bench") / "presets.toml").read_text())
 
 
 @dataclass(frozen=True)
@@ -51,13 +50,6 @@ class TrainingConfig:
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
         return asdict(self)
-
-
-def check_preset(name: str) -> dict[str, Any]:
-    """The preset table ``name``; an unknown name lists the valid ones."""
-    if name not in PRESETS:
-        raise LancarError(f"unknown preset {name!r}; valid presets are {', '.join(PRESETS)}")
-    return PRESETS[name]
 
 
 def resolve_config(
@@ -149,25 +141,6 @@ class TrainingEnvFactory:
         return build
 
 
-def package_versions() -> dict[str, str]:
-    """Versions of the packages that decide the numbers."""
-    versions = {"python": platform.python_version()}
-    for name in (
-        "lancar-bench",
-        "gymnasium",
-        "pybullet",
-        "numpy",
-        "torch",
-        "stable-baselines3",
-        "sb3-contrib",
-    ):
-        try:
-            versions[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            versions[name] = "not installed"
-    return versions
-
-
 def write_curve(path: Path, rows: list[Any]) -> None:
     """The training curve as CSV."""
     with path.open("w", newline="") as stream:
@@ -206,8 +179,6 @@ def train(
     ``tensorboard``: a folder for the backbone's TensorBoard logs, one run named like ``out``
     (SB3 backbones write them; a backbone without TensorBoard support ignores it).
     """
-    from lancar_bench.store import atomic_folder
-
     out = Path(out)
     if out.exists():
         raise LancarError(f"output folder {str(out)!r} already exists; choose a new --out")

@@ -11,6 +11,7 @@ from gymnasium import spaces
 
 from lancar_bench.encoders.base import PHASES, ContextEncoder, Phase
 from lancar_bench.errors import LancarError
+from lancar_bench.language.training_sentences import spoken_variant
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain, check_spoken
 from lancar_bench.terrain import PROPERTY_NAMES
 
@@ -34,7 +35,7 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
     ``spoken`` (training only): how many properties each episode's sentence names, one count drawn
     per episode, then a random subset of that size, described by the template describer; None
     keeps each terrain's own sentence. This is how training sentences leave properties unspoken
-    the way evaluation sentences do (:meth:`ScenarioTerrain.spoken_variant`).
+    the way evaluation sentences do (:func:`lancar_bench.language.training_sentences.spoken_variant`).
     """
 
     def __init__(
@@ -119,7 +120,7 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         properties = tuple(PROPERTY_NAMES[i] for i in sorted(chosen))
         key = (terrain.id, properties)
         if key not in self._variants:
-            self._variants[key] = terrain.spoken_variant(properties)
+            self._variants[key] = spoken_variant(terrain, properties)
         return self._variants[key]
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict]:

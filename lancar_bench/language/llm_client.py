@@ -22,10 +22,10 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
+from lancar_bench.atomic import write_text_atomic
 from lancar_bench.errors import LancarError
 
 DEFAULT_BASE_URL = "https://api.openai.com/v1"
@@ -102,12 +102,9 @@ class ChatClient:
 
     def store(self, messages: Messages, answer: str) -> None:
         """Cache ``answer`` atomically (a killed run never leaves a partial entry)."""
-        self.cache_dir.mkdir(parents=True, exist_ok=True)
         entry = {"endpoint": self.base_url, "model": self.model, "messages": messages, "answer": answer}
-        handle, temporary = tempfile.mkstemp(dir=self.cache_dir, suffix=".tmp")
-        with os.fdopen(handle, "w") as stream:
-            json.dump(entry, stream, ensure_ascii=False, indent=1)
-        os.replace(temporary, self.cache_dir / f"{self.cache_key(messages)}.json")
+        path = self.cache_dir / f"{self.cache_key(messages)}.json"
+        write_text_atomic(path, json.dumps(entry, ensure_ascii=False, indent=1))
 
     def complete(self, messages: Messages, use_cache: bool = True) -> str:
         """The model's answer at temperature 0, from the cache when it is there."""

@@ -13,6 +13,7 @@ from collections.abc import Iterable, Iterator
 
 from lancar_bench.context import terrain_levels
 from lancar_bench.errors import LancarError
+from lancar_bench.language.training_sentences import spoken_variant
 from lancar_bench.language.translation import Translation, Translator
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
 from lancar_bench.terrain import PROPERTY_NAMES
@@ -59,4 +60,4 @@ def training_sentences(pack: ScenarioPack) -> Iterator[ScenarioTerrain]:
     for count in pack.training_spoken or ():
         for properties in itertools.combinations(PROPERTY_NAMES, count):
             for entry in pack.training:
-                yield entry.spoken_variant(properties)
+                yield spoken_variant(entry, properties)

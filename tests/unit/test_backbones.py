@@ -2,8 +2,9 @@ import pytest
 
 from lancar_bench.backbones.base import default_hyperparameters, merge_hyperparameters
 from lancar_bench.errors import LancarError
+from lancar_bench.presets import PRESETS
 from lancar_bench.registry import PluginError, load_plugin, plugin_names
-from lancar_bench.training import PRESETS, resolve_config
+from lancar_bench.training import resolve_config
 
 BACKBONES = ("ars", "sac", "td3", "ppo")
 

@@ -3,6 +3,7 @@ import pytest
 
 from lancar_bench.context import encode_levels
 from lancar_bench.encoders.builtin import EmbeddingEncoder, IndexingEncoder, NoContextEncoder, OracleEncoder
+from lancar_bench.language.training_sentences import spoken_variant
 from lancar_bench.language.translation import Translation, Translator
 from lancar_bench.registry import load_encoder, load_scenario, plugin_names
 from lancar_bench.terrain import PROPERTY_NAMES
@@ -74,7 +75,7 @@ def test_oracle_and_embedding_see_the_same_in_training(pack):
     oracle, embedding = OracleEncoder(pack), EmbeddingEncoder(pack)
     for terrain in pack.training:
         for properties in [("lateral_friction", "damping", "stiffness"), ("restitution",), PROPERTY_NAMES]:
-            spoken = terrain.spoken_variant(properties)
+            spoken = spoken_variant(terrain, properties)
             np.testing.assert_array_equal(oracle.encode(spoken, "train"), embedding.encode(spoken, "train"))
 
 
@@ -88,6 +89,6 @@ def test_the_oracle_translator_knows_every_training_sentence_and_answers_all_fiv
 
     translator = OracleTranslator([pack])
     terrain = pack.training[5]
-    spoken = terrain.spoken_variant(("restitution", "stiffness", "damping"))
+    spoken = spoken_variant(terrain, ("restitution", "stiffness", "damping"))
     assert translator.translate(spoken.description).levels == terrain.true_levels
     assert translator.translate(pack.case("B").description).levels == pack.case("B").true_levels

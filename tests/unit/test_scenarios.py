@@ -6,8 +6,9 @@ from importlib import resources
 import pytest
 
 from lancar_bench.context import LEVELS, value_to_level
+from lancar_bench.language.training_sentences import sample_training_terrains, spoken_variant
 from lancar_bench.registry import load_scenario
-from lancar_bench.scenarios import ScenarioError, parse_pack, sample_training_terrains
+from lancar_bench.scenarios import ScenarioError, parse_pack
 from lancar_bench.terrain import PROPERTY_NAMES
 
 PAPER_SENTENCES = {
@@ -147,13 +148,13 @@ def test_the_paper_packs_training_terrains_cover_every_level_and_speak_of_three_
 def test_a_spoken_variant_names_only_its_properties_truthfully():
     pack = load_scenario("lancar-paper")
     terrain = pack.training[2]
-    variant = terrain.spoken_variant(("damping", "lateral_friction"))
+    variant = spoken_variant(terrain, ("damping", "lateral_friction"))
     assert variant.informs == ("lateral_friction", "damping")
     assert variant.expected_levels["restitution"] is None
-    assert variant.description == terrain.spoken_variant(("lateral_friction", "damping")).description
+    assert variant.description == spoken_variant(terrain, ("lateral_friction", "damping")).description
     assert "friction" in variant.description and "damping" in variant.description
     assert "restitution" not in variant.description and "stiffness" not in variant.description
-    assert terrain.spoken_variant(PROPERTY_NAMES).description == terrain.description
+    assert spoken_variant(terrain, PROPERTY_NAMES).description == terrain.description
 
 
 @pytest.mark.parametrize("spoken", [[], [0], [6], ["3"], [True], 3.5])

@@ -1,0 +1,18 @@
+"""The training budgets of ``presets.toml``, by name."""
+
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+from typing import Any
+
+from lancar_bench.errors import LancarError
+
+PRESETS: dict[str, Any] = tomllib.loads((resources.files("lancar_bench") / "presets.toml").read_text())
+
+
+def check_preset(name: str) -> dict[str, Any]:
+    """The preset table ``name``; an unknown name lists the valid ones."""
+    if name not in PRESETS:
+        raise LancarError(f"unknown preset {name!r}; valid presets are {', '.join(PRESETS)}")
+    return PRESETS[name]
