@@ -444,7 +444,8 @@ def train(
 
 def print_paper_table(frame: Any, title: str) -> None:
     """The Table III pivot as a Rich table in the terminal."""
-    from lancar_bench.report import METHOD_LABELS, paper_table
+    from lancar_bench.labels import backbone_label, method_label
+    from lancar_bench.report import paper_table
 
     pivot = paper_table(frame)
     table = Table(title=title)
@@ -457,7 +458,7 @@ def print_paper_table(frame: Any, title: str) -> None:
         cells = [
             f"[bold]{v / 1e3:.3f}[/bold]" if b else f"{v / 1e3:.3f}" for v, b in zip(row, best, strict=True)
         ]
-        table.add_row(METHOD_LABELS.get(method, method), backbone.upper(), *cells)
+        table.add_row(method_label(method), backbone_label(backbone), *cells)
     console.print(table)
     console.print("mean episodic reward ×10³, best per column in bold")
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from lancar_bench.report import BACKBONE_ORDER, METHOD_LABELS, METHOD_ORDER, in_order
+from lancar_bench.labels import BACKBONES, METHODS, backbone_label, method_label, ordered
 from lancar_bench.statistics import mean_curve
 
 
@@ -41,8 +41,8 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
     out_dir = Path(out_dir)
     (out_dir / "figures").mkdir(parents=True, exist_ok=True)
     written = []
-    backbones = in_order(curves.backbone, BACKBONE_ORDER)
-    methods = in_order(curves.method, METHOD_ORDER)
+    backbones = ordered(BACKBONES, curves.backbone)
+    methods = ordered(METHODS, curves.method)
     figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
     for column, backbone in enumerate(backbones):
         ax = axes[0][column]
@@ -55,7 +55,7 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
             averaged = mean_curve(part)
             mean, spread = averaged["mean"], averaged["std"]
             seeds = part.seed.nunique()
-            label = METHOD_LABELS.get(method, method) + (f" ({seeds} seeds)" if seeds > 1 else "")
+            label = method_label(method) + (f" ({seeds} seeds)" if seeds > 1 else "")
             (line,) = ax.plot(mean.index, mean.to_numpy(), label=label, linewidth=1.4)
             if seeds > 1:
                 ax.fill_between(
@@ -66,7 +66,7 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
                     alpha=0.2,
                 )
             written.append(_per_seed_figure(plt, part, backbone, method, out_dir))
-        ax.set(title=backbone.upper(), xlabel="environment steps")
+        ax.set(title=backbone_label(backbone), xlabel="environment steps")
         if column == 0:
             ax.set_ylabel("mean episode reward")
         ax.legend(fontsize=7)
@@ -84,7 +84,7 @@ def _per_seed_figure(plt, part: pd.DataFrame, backbone: str, method: str, out_di
     for seed, run in part.groupby("seed"):
         single_ax.plot(run.step, run.mean_episode_reward, label=f"seed {seed}")
     single_ax.set(
-        title=f"{backbone.upper()} / {METHOD_LABELS.get(method, method)}",
+        title=f"{backbone_label(backbone)} / {method_label(method)}",
         xlabel="environment steps",
         ylabel="mean episode reward",
     )
@@ -113,8 +113,8 @@ def plot_aggregates(episodes: pd.DataFrame, out_dir: Path) -> list[Path]:
     if episodes.empty or "seed" not in episodes.columns:
         return []
     data = normalise_results(episodes)
-    backbones = in_order(data.backbone, BACKBONE_ORDER)
-    methods = in_order(data.method, METHOD_ORDER)
+    backbones = ordered(BACKBONES, data.backbone)
+    methods = ordered(METHODS, data.method)
     groups = case_groups(data)
     figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
     for column, backbone in enumerate(backbones):
@@ -132,10 +132,10 @@ def plot_aggregates(episodes: pd.DataFrame, out_dir: Path) -> list[Path]:
                 errors[0].append(value - low)
                 errors[1].append(high - value)
             ax.errorbar(xs, ys, yerr=errors, fmt="o", capsize=3, label=label)
-        ax.set_xticks(
-            range(len(methods)), [METHOD_LABELS.get(m, m) for m in methods], rotation=20, fontsize=7
+        ax.set_xticks(range(len(methods)), [method_label(m) for m in methods], rotation=20, fontsize=7)
+        ax.set(
+            title=backbone_label(backbone), ylabel="aggregate score (mean reward)" if column == 0 else None
         )
-        ax.set(title=backbone.upper(), ylabel="aggregate score (mean reward)" if column == 0 else None)
         ax.legend(fontsize=7)
     figure.suptitle(
         f"mean over cases and {data.seed.nunique()} seed(s); bars: 95% stratified bootstrap CI", fontsize=8

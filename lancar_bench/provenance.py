@@ -10,9 +10,9 @@ from pathlib import Path
 from typing import Any
 
 from lancar_bench.evaluation import evaluation_seeds
-from lancar_bench.language.llm_client import default_cache_dir
 from lancar_bench.matrix import RunConfig
 from lancar_bench.presets import PRESETS
+from lancar_bench.registry import load_plugin
 from lancar_bench.timing import host_description
 
 
@@ -52,6 +52,12 @@ def package_versions() -> dict[str, str]:
     return versions
 
 
+def translator_provenance(name: str) -> dict[str, Any]:
+    """What the translator ``name`` says a run should record of it (``Translator.run_provenance``)."""
+    report = getattr(load_plugin("translators", name), "run_provenance", None)
+    return dict(report()) if callable(report) else {"name": name, "cache": None}
+
+
 def run_record(config: RunConfig, workers: int, run_id: str, executor: str = "local") -> dict[str, Any]:
     """What ``config.json`` holds: the configuration, its hash, and what produced it (and where)."""
     return {
@@ -62,10 +68,7 @@ def run_record(config: RunConfig, workers: int, run_id: str, executor: str = "lo
         "preset": PRESETS[config.preset],
         "training_seeds": list(config.seeds),
         "evaluation_seeds": evaluation_seeds(config.episodes, config.evaluation_seed_base),
-        "translator": {
-            "name": config.translator,
-            "cache": str(default_cache_dir()) if config.translator == "llm" else None,
-        },
+        "translator": translator_provenance(config.translator),
         "workers": workers,
         "executor": executor,
         "host": host_description(),

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from lancar_bench.errors import LancarError
+from lancar_bench.labels import BACKBONES, METHODS, backbone_label, method_label, ordered
 
 REQUIRED_COLUMNS = ("method", "backbone", "case", "mean_episodic_reward")
 METHOD_ALIASES = {
@@ -25,14 +26,6 @@ METHOD_ALIASES = {
     "lancar-embedding": "embedding",
     "lancar (embedding)": "embedding",
 }
-METHOD_LABELS = {
-    "none": "No-Context",
-    "indexing": "LANCAR (Indexing)",
-    "embedding": "LANCAR (Embedding)",
-    "oracle": "Oracle (upper bound)",
-}
-METHOD_ORDER = ("none", "indexing", "embedding", "oracle")
-BACKBONE_ORDER = ("ars", "sac", "td3", "ppo")
 LEVEL_LABELS = {"low": "Low-Level Context", "high": "High-Level Context"}
 COMPARISONS = (
     ("embedding", "none"),
@@ -164,8 +157,8 @@ def paper_table(frame: pd.DataFrame) -> pd.DataFrame:
     pivot = cells.pivot_table(
         index=["method", "backbone"], columns="case", values="mean_episodic_reward", aggfunc="mean"
     )
-    methods = in_order(cells["method"], METHOD_ORDER)
-    backbones = in_order(cells["backbone"], BACKBONE_ORDER)
+    methods = ordered(METHODS, cells["method"])
+    backbones = ordered(BACKBONES, cells["backbone"])
     index = [(m, b) for m in methods for b in backbones if (m, b) in pivot.index]
     return pivot.reindex(index)
 
@@ -225,9 +218,7 @@ def to_markdown(frame: pd.DataFrame, scale: float = 1e3, statistic: str = "mean"
     lines = [group_row, "|" + "---|" * (len(cases) + 2), header]
     for method, backbone, texts, bold in rows:
         shown = [f"**{t}**" if b else t for t, b in zip(texts, bold, strict=True)]
-        lines.append(
-            f"| {METHOD_LABELS.get(method, method)} | {backbone.upper()} | " + " | ".join(shown) + " |"
-        )
+        lines.append(f"| {method_label(method)} | {backbone_label(backbone)} | " + " | ".join(shown) + " |")
     label = "Interquartile mean over seeds of the" if statistic == "iqm" else "Mean"
     note = f"{label} episodic reward (×10^{int(np.log10(scale))}); best per column in bold."
     if multi_seed and statistic == "mean":
@@ -268,11 +259,11 @@ def _latex(frame: pd.DataFrame, scale: float, statistic: str) -> tuple[str, bool
     for method, backbone, texts, bold in rows:
         if previous is not None and method != previous:
             lines.append("\\midrule")
-        label = METHOD_LABELS.get(method, method) if method != previous else ""
+        label = method_label(method) if method != previous else ""
         shown = [
             (f"\\textbf{{{t}}}" if b else t).replace("±", "$\\pm$") for t, b in zip(texts, bold, strict=True)
         ]
-        lines.append(f"{label} & {backbone.upper()} & " + " & ".join(shown) + " \\\\")
+        lines.append(f"{label} & {backbone_label(backbone)} & " + " & ".join(shown) + " \\\\")
         previous = method
     lines += ["\\bottomrule", "\\end{tabular}"]
     label = "Interquartile mean over seeds of the" if statistic == "iqm" else "Mean"
@@ -292,7 +283,7 @@ def comparisons(frame: pd.DataFrame) -> pd.DataFrame:
     cells = aggregate(normalise_results(frame))
     means = cells.groupby(["backbone", "context_level", "method"])["mean_episodic_reward"].mean()
     rows = []
-    for backbone in in_order(cells["backbone"], BACKBONE_ORDER):
+    for backbone in ordered(BACKBONES, cells["backbone"]):
         for level in in_order(cells["context_level"], ("low", "high")):
             for a, b in COMPARISONS:
                 if (backbone, level, a) in means and (backbone, level, b) in means:
@@ -301,7 +292,7 @@ def comparisons(frame: pd.DataFrame) -> pd.DataFrame:
                         {
                             "backbone": backbone,
                             "context_level": level,
-                            "comparison": f"{METHOD_LABELS[a]} vs {METHOD_LABELS[b]}",
+                            "comparison": f"{method_label(a)} vs {method_label(b)}",
                             "mean_a": mean_a,
                             "mean_b": mean_b,
                             "relative_difference_percent": round(100.0 * (mean_a - mean_b) / abs(mean_b), 1),
@@ -340,8 +331,8 @@ def summary_markdown(frame: pd.DataFrame, curves: pd.DataFrame | None = None) ->
         ]
         for row in part.itertuples():
             lines.append(
-                f"| {row.backbone.upper()} | {row.comparison} | {row.mean_a:.1f} | {row.mean_b:.1f} | "
-                f"{row.relative_difference_percent:+.1f}% |"
+                f"| {backbone_label(row.backbone)} | {row.comparison} | {row.mean_a:.1f} | "
+                f"{row.mean_b:.1f} | {row.relative_difference_percent:+.1f}% |"
             )
     lines += _interval_sections(frame)
     if curves is not None and not curves.empty:
@@ -374,8 +365,8 @@ def _interval_sections(frame: pd.DataFrame) -> list[str]:
         "P(A > B): the chance that a seed of A scores above a seed of B on a case, averaged over",
         "cases (rliable's probability of improvement). Definitions: lancar_bench/statistics.py.",
     ]
-    methods = in_order(data["method"], METHOD_ORDER)
-    for backbone in in_order(data["backbone"], BACKBONE_ORDER):
+    methods = ordered(METHODS, data["method"])
+    for backbone in ordered(BACKBONES, data["backbone"]):
         for title, cases in case_groups(data):
             matrices = {m: score_matrix(data, m, backbone, cases) for m in methods}
             present = {m: v for m, v in matrices.items() if v is not None}
@@ -383,14 +374,14 @@ def _interval_sections(frame: pd.DataFrame) -> list[str]:
                 continue
             lines += [
                 "",
-                f"## {backbone.upper()}, {title} ({', '.join(cases)})",
+                f"## {backbone_label(backbone)}, {title} ({', '.join(cases)})",
                 "",
                 "| Method | seeds | aggregate | 95% CI |",
                 "|---|---|---|---|",
             ]
             for method, scores in present.items():
                 lines.append(
-                    f"| {METHOD_LABELS.get(method, method)} | {scores.shape[1]} | "
+                    f"| {method_label(method)} | {scores.shape[1]} | "
                     f"{aggregate_score(scores):.1f} | {_fmt_interval(aggregate_interval(scores))} |"
                 )
             rows, sentences = [], []
@@ -398,7 +389,7 @@ def _interval_sections(frame: pd.DataFrame) -> list[str]:
                 if a not in present or b not in present:
                     continue
                 result = compare(present[a], present[b], (a, b, backbone, tuple(cases)))
-                label = f"{METHOD_LABELS.get(a, a)} vs {METHOD_LABELS.get(b, b)}"
+                label = f"{method_label(a)} vs {method_label(b)}"
                 rows.append(
                     f"| {label} | {result.difference:+.1f} | {_fmt_interval(result.difference_ci)} | "
                     f"{result.relative_percent:+.1f}% | {_fmt_interval(result.relative_ci, suffix='%')} | "
@@ -448,15 +439,14 @@ def _plateau_section(curves: pd.DataFrame) -> list[str]:
         "| Backbone | Method | seeds | last-fifth gain |",
         "|---|---|---|---|",
     ]
-    for backbone in in_order(curves["backbone"], BACKBONE_ORDER):
-        for method in in_order(curves["method"], METHOD_ORDER):
+    for backbone in ordered(BACKBONES, curves["backbone"]):
+        for method in ordered(METHODS, curves["method"]):
             part = curves[(curves.backbone == backbone) & (curves.method == method)]
             if part.empty:
                 continue
             gain = last_fifth_gain(part)
             shown = "–" if gain is None else f"{gain:+.1f}%"
             lines.append(
-                f"| {backbone.upper()} | {METHOD_LABELS.get(method, method)} | "
-                f"{part.seed.nunique()} | {shown} |"
+                f"| {backbone_label(backbone)} | {method_label(method)} | {part.seed.nunique()} | {shown} |"
             )
     return lines

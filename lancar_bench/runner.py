@@ -22,6 +22,7 @@ from typing import Any
 from lancar_bench.executors import Executor, Finished, Task, make_executor
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell, eval_cells, train_cells
 from lancar_bench.provenance import run_record
+from lancar_bench.registry import load_plugin
 from lancar_bench.run_lock import RunLock
 from lancar_bench.scheduling import evaluation_seconds, training_seconds
 from lancar_bench.store import RunStore, read_folder, write_folder
@@ -38,11 +39,16 @@ class Timed:
     timing: dict[str, Any]
 
 
+def uses_translator(method: str) -> bool:
+    """Whether the encoder ``method`` reads sentences through the run's translator."""
+    return bool(getattr(load_plugin("encoders", method), "uses_translator", False))
+
+
 def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
     """The :class:`~lancar_bench.training.TrainingConfig` of one agent of the run."""
     from lancar_bench.training import resolve_config
 
-    options = {"translator": config.translator} if cell.method == "embedding" else {}
+    options = {"translator": config.translator} if uses_translator(cell.method) else {}
     return resolve_config(
         cell.backbone,
         cell.method,
@@ -50,7 +56,7 @@ def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
         seed=cell.seed,
         scenario=config.scenario,
         train_steps=config.train_steps.get(cell.backbone),
-        episode_steps=config.episode_steps,
+        episode_steps=config.episode_steps or None,  # 0: the preset's
         n_envs=1,  # the executor already uses every core; nested workers would oversubscribe
         encoder_options=options,
     )
@@ -103,7 +109,7 @@ def evaluate_cell(
         encoder_options=training.encoder_options,
         seed_base=config.evaluation_seed_base,
     )
-    translator = config.translator if cell.method == "embedding" else ""
+    translator = config.translator if uses_translator(cell.method) else ""
     rows = []
     for result in results:
         row = {

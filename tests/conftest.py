@@ -8,12 +8,14 @@ import subprocess
 import sys
 import time
 from collections.abc import Iterator, Sequence
+from importlib import metadata
 from pathlib import Path
 
 import gymnasium as gym
 import pytest
 
 import lancar_bench
+from lancar_bench import registry
 
 
 @pytest.fixture
@@ -83,3 +85,29 @@ def cli():
 def kill_run():
     """The :func:`kill_after_first_cell` helper, for kill-and-resume tests."""
     return kill_after_first_cell
+
+
+class FakeDist:
+    def __init__(self, name, version="1.0"):
+        self.name, self.version = name, version
+
+
+def fake_entry_point(name, value, group, dist):
+    entry_point = metadata.EntryPoint(name=name, value=value, group=group)
+    return entry_point._for(FakeDist(dist)) if hasattr(entry_point, "_for") else entry_point
+
+
+@pytest.fixture
+def fake_plugins(monkeypatch):
+    """Entry points added to the real ones for this test: append ``fake_entry_point(...)``."""
+    real = metadata.entry_points
+    extra = []
+
+    def entry_points(group=None, **kw):
+        found = list(real(group=group, **kw)) if group else []
+        return found + [ep for ep in extra if ep.group == group]
+
+    monkeypatch.setattr(registry.metadata, "entry_points", entry_points)
+    registry.load_scenario.cache_clear()
+    yield extra
+    registry.load_scenario.cache_clear()

@@ -81,6 +81,10 @@ class Backbone(ABC):
     """
 
     name: ClassVar[str] = "backbone"
+    label: ClassVar[str] = ""
+    """The backbone's name in tables and figures ("": the registry name in capitals)."""
+    order: ClassVar[int] = 100
+    """Where the backbone stands among the rows of a table (the built-ins are 0 to 3)."""
     data_package: ClassVar[str] = "lancar_bench.backbones"
     """The package holding ``<name>.toml``; a plugin names its own."""
 

@@ -154,6 +154,9 @@ class Sb3Backbone(Backbone):
     """Shared plumbing of the four SB3 adapters."""
 
     algorithm_class_path: ClassVar[str] = ""
+    episodes_per_rollout: ClassVar[bool] = False
+    """True when SB3 reports finished episodes per rollout (ARS's ``ep_info_buffer`` of an update)
+    rather than in each step's infos."""
 
     def __init__(self, hyperparameters: Mapping[str, Any] | None = None) -> None:
         super().__init__(hyperparameters)
@@ -210,7 +213,7 @@ class Sb3Backbone(Backbone):
         self, total_steps: int, on_progress: ProgressCallback | None = None, log_every: int = 1000
     ) -> None:
         """Train, recording the training curve in :attr:`curve`."""
-        recorder = ProgressRecorder(log_every, on_progress, episodes_from_buffer=self.name == "ars")
+        recorder = ProgressRecorder(log_every, on_progress, episodes_from_buffer=self.episodes_per_rollout)
         self.model.learn(
             total_timesteps=int(total_steps), callback=_sb3_callback(recorder), **self.learn_kwargs()
         )
@@ -282,7 +285,9 @@ class ARSBackbone(Sb3Backbone):
     """Augmented Random Search with a linear policy (sb3-contrib), the paper's backbone."""
 
     name = "ars"
+    label, order = "ARS", 0
     algorithm_class_path = "lancar_bench.backbones.ars_rollouts.LoopARS"
+    episodes_per_rollout = True
 
     def __init__(self, hyperparameters: Mapping[str, Any] | None = None) -> None:
         super().__init__(hyperparameters)
@@ -333,6 +338,7 @@ class PPOBackbone(Sb3Backbone):
     """Proximal Policy Optimization (stable-baselines3), rollouts from vectorised envs."""
 
     name = "ppo"
+    label, order = "PPO", 3
     algorithm_class_path = "stable_baselines3.PPO"
 
     def make_vec_env(self, make_env: EnvFactory, n_envs: int) -> Any:
@@ -350,6 +356,7 @@ class SACBackbone(Sb3Backbone):
     """Soft Actor-Critic (stable-baselines3)."""
 
     name = "sac"
+    label, order = "SAC", 1
     algorithm_class_path = "stable_baselines3.SAC"
 
 
@@ -357,6 +364,7 @@ class TD3Backbone(Sb3Backbone):
     """Twin Delayed DDPG (stable-baselines3) with Gaussian action noise."""
 
     name = "td3"
+    label, order = "TD3", 2
     algorithm_class_path = "stable_baselines3.TD3"
 
     def model_kwargs(self) -> dict[str, Any]:

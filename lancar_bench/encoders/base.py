@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 
@@ -22,13 +22,20 @@ class ContextEncoder(ABC):
 
     Example:
         >>> from lancar_bench.registry import load_scenario
-        >>> from lancar_bench.encoders.embedding import EmbeddingEncoder
+        >>> from lancar_bench.encoders.builtin import EmbeddingEncoder
         >>> pack = load_scenario("lancar-paper")
         >>> EmbeddingEncoder(pack).encode(pack.case("B"), "eval").shape
         (25,)
     """
 
-    name: str = "encoder"
+    name: ClassVar[str] = "encoder"
+    label: ClassVar[str] = ""
+    """The method's name in tables and figures ("": the registry name)."""
+    order: ClassVar[int] = 100
+    """Where the method stands among the rows of a table (the built-ins are 0 to 3)."""
+    uses_translator: ClassVar[bool] = False
+    """Whether it reads sentences through a translator: then it takes ``translator=<name>``, and a run
+    passes its ``--translator`` to it and records the translator with its episodes."""
 
     def __init__(self, pack: ScenarioPack) -> None:
         self.pack = pack

@@ -16,6 +16,8 @@ class NoContextEncoder(ContextEncoder):
     """No-Context: the policy sees only its sensors (a zero-length context)."""
 
     name = "none"
+    label = "No-Context"
+    order = 0
 
     @property
     def dim(self) -> int:
@@ -31,6 +33,8 @@ class IndexingEncoder(ContextEncoder):
     """LANCAR-Indexing: one-hot of the training terrain; all zeros at evaluation, as in the paper."""
 
     name = "indexing"
+    label = "LANCAR (Indexing)"
+    order = 1
 
     @property
     def dim(self) -> int:
@@ -55,6 +59,9 @@ class EmbeddingEncoder(ContextEncoder):
     """
 
     name = "embedding"
+    label = "LANCAR (Embedding)"
+    order = 2
+    uses_translator = True
 
     def __init__(
         self,
@@ -100,6 +107,8 @@ class OracleEncoder(ContextEncoder):
     """
 
     name = "oracle"
+    label = "Oracle (upper bound)"
+    order = 3
 
     @property
     def dim(self) -> int:

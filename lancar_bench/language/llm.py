@@ -17,7 +17,7 @@ from typing import Any
 
 from lancar_bench.context import LEVELS, Levels
 from lancar_bench.language.describe import TemplateDescriber
-from lancar_bench.language.llm_client import ChatClient, LLMError, Messages
+from lancar_bench.language.llm_client import ChatClient, LLMError, Messages, default_cache_dir
 from lancar_bench.language.translation import Translation, Translator
 from lancar_bench.terrain import PROPERTY_NAMES, PROPERTY_SPACE
 
@@ -140,6 +140,11 @@ class LLMTranslator(Translator):
     """
 
     name = "llm"
+
+    @classmethod
+    def run_provenance(cls) -> dict[str, Any]:
+        """The name and the answer cache (where the run's answers can be read again)."""
+        return {"name": cls.name, "cache": str(default_cache_dir())}
 
     def __init__(
         self, client: ChatClient | None = None, max_attempts: int = 3, **client_options: Any

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -50,7 +51,12 @@ class Translator(ABC):
         'very high'
     """
 
-    name: str = "translator"
+    name: ClassVar[str] = "translator"
+
+    @classmethod
+    def run_provenance(cls) -> dict[str, Any]:
+        """What a run's ``config.json`` records about this translator (``name``, ``cache``)."""
+        return {"name": cls.name, "cache": None}
 
     @abstractmethod
     def translate(self, text: str) -> Translation:

@@ -4,33 +4,8 @@ from importlib import metadata
 
 import pytest
 
-from lancar_bench import registry
 from lancar_bench.registry import PluginError, find_plugins, load_plugin, load_translator, resolve
-
-
-class FakeDist:
-    def __init__(self, name, version="1.0"):
-        self.name, self.version = name, version
-
-
-def fake_entry_point(name, value, group, dist):
-    entry_point = metadata.EntryPoint(name=name, value=value, group=group)
-    return entry_point._for(FakeDist(dist)) if hasattr(entry_point, "_for") else entry_point
-
-
-@pytest.fixture
-def fake_plugins(monkeypatch):
-    real = metadata.entry_points
-    extra = []
-
-    def entry_points(group=None, **kw):
-        found = list(real(group=group, **kw)) if group else []
-        return found + [ep for ep in extra if ep.group == group]
-
-    monkeypatch.setattr(registry.metadata, "entry_points", entry_points)
-    registry.load_scenario.cache_clear()
-    yield extra
-    registry.load_scenario.cache_clear()
+from tests.conftest import fake_entry_point
 
 
 def test_builtins_are_found_without_importing_them():
