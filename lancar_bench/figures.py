@@ -7,6 +7,8 @@ from pathlib import Path
 import pandas as pd
 
 from lancar_bench.labels import BACKBONES, METHODS, backbone_label, method_label, ordered
+from lancar_bench.layout import CURVE_FILE
+from lancar_bench.matrix import TrainCell
 from lancar_bench.statistics import mean_curve
 
 
@@ -14,12 +16,12 @@ def load_curves(agents_dir: Path) -> pd.DataFrame:
     """Every agent's training curve, with method, backbone and seed columns."""
     frames = []
     for folder in sorted(Path(agents_dir).glob("*__*__s*")):
-        curve = folder / "training_curve.csv"
-        if not curve.is_file():
+        curve = folder / CURVE_FILE
+        agent = TrainCell.from_key(folder.name)
+        if agent is None or not curve.is_file():
             continue
-        method, backbone, seed = folder.name.split("__")
         frame = pd.read_csv(curve)
-        frames.append(frame.assign(method=method, backbone=backbone, seed=int(seed[1:])))
+        frames.append(frame.assign(method=agent.method, backbone=agent.backbone, seed=agent.seed))
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
 

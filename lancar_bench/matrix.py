@@ -72,6 +72,14 @@ class TrainCell:
         """Folder name under ``agents/``."""
         return f"{self.method}__{self.backbone}__s{self.seed}"
 
+    @classmethod
+    def from_key(cls, key: str) -> TrainCell | None:
+        """The agent a folder name under ``agents/`` names, or None for another name."""
+        parts = key.split("__")
+        if len(parts) != 3 or not parts[2].startswith("s") or not parts[2][1:].isdigit():
+            return None
+        return cls(parts[0], parts[1], int(parts[2][1:]))
+
 
 @dataclass(frozen=True)
 class EvalCell:

@@ -9,6 +9,7 @@ import pandas as pd
 from lancar_bench.atomic import write_text_atomic
 from lancar_bench.errors import LancarError
 from lancar_bench.figures import load_curves, plot_aggregates, plot_training_curves
+from lancar_bench.layout import EPISODES_FILE
 from lancar_bench.report import normalise_results, summary_markdown, to_latex, to_markdown
 from lancar_bench.store import RunStore
 
@@ -32,7 +33,7 @@ def render_run(root: Path) -> tuple[list[Path], pd.DataFrame]:
     store.read_record()
     episodes = store.write_episodes()
     curves = load_curves(store.agents)
-    written = [store.root / "episodes.csv", *write_tables(episodes, store.root, curves)]
+    written = [store.root / EPISODES_FILE, *write_tables(episodes, store.root, curves)]
     written += plot_training_curves(curves, store.root)
     written += plot_aggregates(episodes, store.root)
     return written, episodes

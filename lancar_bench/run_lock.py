@@ -15,8 +15,7 @@ from pathlib import Path
 from types import TracebackType
 
 from lancar_bench.errors import LancarError
-
-LOCK_FILE = ".lock"
+from lancar_bench.layout import CONFIG_FILE, LOCK_FILE
 
 
 def lock_holder(root: Path) -> str | None:
@@ -83,7 +82,7 @@ class RunLock:
     ) -> None:
         if self._descriptor is None:
             return
-        if self._created_root and not (self.root / "config.json").exists():
+        if self._created_root and not (self.root / CONFIG_FILE).exists():
             self.path.unlink(missing_ok=True)
             try:
                 self.root.rmdir()

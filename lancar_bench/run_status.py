@@ -10,6 +10,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from lancar_bench.layout import CONFIG_FILE
 from lancar_bench.matrix import eval_cells, train_cells
 from lancar_bench.run_lock import is_locked, lock_holder
 from lancar_bench.store import RunStore, config_from_record
@@ -75,9 +76,7 @@ def run_status(root: Path) -> RunStatus:
     failures = store.read_failures()
     agents, cells = train_cells(config), eval_cells(config)
 
-    agent_times = [
-        _timing(store.agent_dir(a) / "config.json", "timing") for a in agents if store.agent_done(a)
-    ]
+    agent_times = [_timing(store.agent_dir(a) / CONFIG_FILE, "timing") for a in agents if store.agent_done(a)]
     cell_times = [_timing(store.cell_timing_path(c)) for c in cells if store.cell_done(c)]
     agent_progress = _progress(
         agent_times, len(agents), sum(a.key in failures for a in agents if not store.agent_done(a))

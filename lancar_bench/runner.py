@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from lancar_bench.executors import Executor, Finished, Task, make_executor
+from lancar_bench.layout import CONFIG_FILE, EpisodeRow
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell, eval_cells, train_cells
 from lancar_bench.provenance import run_record
 from lancar_bench.registry import load_plugin
@@ -69,7 +70,7 @@ def train_task(config: RunConfig, cell: TrainCell, tensorboard: str | None = Non
     """
     import json
 
-    from lancar_bench.training import CONFIG_FILE, train
+    from lancar_bench.training import train
 
     with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
         logs = Path(tensorboard) if tensorboard else None
@@ -105,34 +106,32 @@ def evaluate_cell(
         [case],
         "eval",
         config.episodes,
-        config.episode_steps,
+        training.episode_steps,
         encoder_options=training.encoder_options,
         seed_base=config.evaluation_seed_base,
     )
     translator = config.translator if uses_translator(cell.method) else ""
-    rows = []
-    for result in results:
-        row = {
-            "run_id": run_id,
-            "scenario": config.scenario,
-            "case": cell.case,
-            "context_level": case.level,
-            "method": cell.method,
-            "backbone": cell.backbone,
-            "seed": cell.seed,
-            "episode": result.episode,
-            "eval_seed": result.seed,
-            "reward": result.reward,
-            "distance": result.distance,
-            "steps": result.steps,
-            "fell": result.fell,
-            "translator": translator,
-            "config_hash": config.config_hash,
-        }
-        for prop, level in result.context.items():
-            row[f"level_{prop}"] = level or ""
-        rows.append(row)
-    return rows
+    return [
+        EpisodeRow(
+            run_id=run_id,
+            scenario=config.scenario,
+            case=cell.case,
+            context_level=case.level,
+            method=cell.method,
+            backbone=cell.backbone,
+            seed=cell.seed,
+            episode=result.episode,
+            eval_seed=result.seed,
+            reward=result.reward,
+            distance=result.distance,
+            steps=result.steps,
+            fell=result.fell,
+            translator=translator,
+            levels=result.context,
+            config_hash=config.config_hash,
+        ).as_row()
+        for result in results
+    ]
 
 
 @dataclass
@@ -172,7 +171,7 @@ def run_matrix(
     chosen = make_executor(executor, workers, Path(out), ray_address)  # checks the names first
     with RunLock(Path(out)):  # one process per run folder; a second one is refused here
         run_id = run_id or Path(out).name
-        if resume and (Path(out) / "config.json").is_file():
+        if resume and (Path(out) / CONFIG_FILE).is_file():
             run_id = store.read_record().get("run_id", run_id)
         resuming = store.check(config, resume)
         if resuming:

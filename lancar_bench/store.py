@@ -28,36 +28,21 @@ import pandas as pd
 
 from lancar_bench.atomic import atomic_folder, write_text_atomic
 from lancar_bench.errors import LancarError
+from lancar_bench.layout import (
+    AGENTS_DIR,
+    CELLS_DIR,
+    CONFIG_FILE,
+    EPISODE_COLUMNS,
+    EPISODES_FILE,
+    EPISODES_PARQUET,
+    FAILED_FILE,
+    LOCK_FILE,
+    TIMING_SUFFIX,
+)
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell
 
-CONFIG_FILE = "config.json"
-EPISODES_FILE = "episodes.csv"
-FAILED_FILE = "failed.json"
-TIMING_SUFFIX = ".timing.json"
-HIDDEN_OK = (".lock",)
+HIDDEN_OK = (LOCK_FILE,)
 """Entries a new run's folder may already hold (the lock is taken before the folder is checked)."""
-EPISODE_COLUMNS = (
-    "run_id",
-    "scenario",
-    "case",
-    "context_level",
-    "method",
-    "backbone",
-    "seed",
-    "episode",
-    "eval_seed",
-    "reward",
-    "distance",
-    "steps",
-    "fell",
-    "translator",
-    "level_restitution",
-    "level_lateral_friction",
-    "level_rolling_friction",
-    "level_stiffness",
-    "level_damping",
-    "config_hash",
-)
 
 
 def read_folder(folder: Path) -> dict[str, bytes]:
@@ -93,8 +78,8 @@ class RunStore:
 
     def __init__(self, root: Path) -> None:
         self.root = Path(root)
-        self.agents = self.root / "agents"
-        self.cells = self.root / "cells"
+        self.agents = self.root / AGENTS_DIR
+        self.cells = self.root / CELLS_DIR
 
     # ------------------------------------------------------------------ configuration
     def check(self, config: RunConfig, resume: bool) -> bool:
@@ -150,7 +135,7 @@ class RunStore:
 
     def agent_done(self, cell: TrainCell) -> bool:
         """Whether the agent finished training (its folder only appears complete)."""
-        return (self.agent_dir(cell) / "config.json").is_file()
+        return (self.agent_dir(cell) / CONFIG_FILE).is_file()
 
     def commit_agent(self, cell: TrainCell, files: dict[str, bytes]) -> None:
         """Write one trained agent's folder atomically (a temporary folder, then a rename)."""
@@ -214,5 +199,5 @@ class RunStore:
             import pyarrow  # noqa: F401
         except ImportError:
             return frame
-        frame.to_parquet(self.root / "episodes.parquet", index=False)
+        frame.to_parquet(self.root / EPISODES_PARQUET, index=False)
         return frame

@@ -22,12 +22,11 @@ import gymnasium as gym
 
 from lancar_bench.atomic import atomic_folder
 from lancar_bench.errors import LancarError
+from lancar_bench.layout import CONFIG_FILE, CURVE_FILE
 from lancar_bench.presets import check_preset
 from lancar_bench.provenance import package_versions
 from lancar_bench.timing import timing_record
 
-CONFIG_FILE = "config.json"
-CURVE_FILE = "training_curve.csv"
 CURVE_COLUMNS = ("step", "episodes", "mean_episode_reward", "wall_seconds")
 
 
