@@ -30,8 +30,9 @@ from functools import partial
 from pathlib import Path
 
 from lancar_bench.errors import LancarError
-from lancar_bench.evaluation import EVALUATION_SEED_BASE, evaluate
+from lancar_bench.evaluation import evaluate
 from lancar_bench.registry import load_scenario
+from lancar_bench.seeds import EVALUATION_SEED_BASE
 from lancar_bench.training import TrainingEnvFactory, build_backbone, resolve_config
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -11,13 +11,7 @@ import numpy as np
 
 from lancar_bench.encoders.base import Phase
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
-
-EVALUATION_SEED_BASE = 1_000_000  # far from training seeds, so evaluation never replays training
-
-
-def evaluation_seeds(episodes: int, base: int = EVALUATION_SEED_BASE) -> list[int]:
-    """The reset seed of each evaluation episode: the same for every method and backbone."""
-    return [base + episode for episode in range(episodes)]
+from lancar_bench.seeds import EVALUATION_SEED_BASE, evaluation_seeds
 
 
 @dataclass(frozen=True)
@@ -32,10 +26,6 @@ class EpisodeResult:
     steps: int
     fell: bool
     context: Mapping[str, str | None]
-
-    def as_dict(self) -> dict[str, Any]:
-        """Flat-ish dict for tables."""
-        return asdict(self)
 
 
 def run_episode(

@@ -15,6 +15,7 @@ from typing import Any
 
 from lancar_bench.errors import LancarError
 from lancar_bench.presets import check_preset
+from lancar_bench.seeds import EVALUATION_SEED_BASE
 
 DEFAULT_METHODS = ("none", "indexing", "embedding", "oracle")
 DEFAULT_BACKBONES = ("ars", "sac", "td3", "ppo")
@@ -34,7 +35,7 @@ class RunConfig:
     translator: str = "lexicon"
     train_steps: dict[str, int] = field(default_factory=dict)
     episode_steps: int = 0
-    evaluation_seed_base: int = 1_000_000
+    evaluation_seed_base: int = EVALUATION_SEED_BASE
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready form."""

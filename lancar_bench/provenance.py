@@ -9,10 +9,10 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from lancar_bench.evaluation import evaluation_seeds
 from lancar_bench.matrix import RunConfig
 from lancar_bench.presets import PRESETS
 from lancar_bench.registry import load_plugin
+from lancar_bench.seeds import evaluation_seeds
 from lancar_bench.timing import host_description
 
 

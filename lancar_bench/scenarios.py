@@ -36,7 +36,6 @@ from __future__ import annotations
 import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 from lancar_bench.context import Levels, terrain_levels
@@ -117,22 +116,6 @@ class ScenarioPack:
             f"unknown case {case_id!r} in scenario {self.name!r}; valid cases are "
             f"{', '.join(c.id for c in self.cases)}"
         )
-
-    def select_cases(self, case_ids: Sequence[str] | None) -> tuple[ScenarioTerrain, ...]:
-        """The cases named (in the order given), or all of them for None."""
-        return self.cases if not case_ids else tuple(self.case(c) for c in case_ids)
-
-
-def load_pack_file(path: str | Path) -> ScenarioPack:
-    """Read and validate a pack from a TOML file."""
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise ScenarioError(f"{path}: no such scenario pack file") from None
-    except tomllib.TOMLDecodeError as error:
-        raise ScenarioError(f"{path}: not valid TOML: {error}") from None
-    return parse_pack(data, source=str(path))
 
 
 def parse_pack(data: Mapping[str, Any], source: str = "<data>") -> ScenarioPack:

@@ -26,7 +26,6 @@ NORMALISER_FILE = "normaliser.json"
 TORCH_THREADS_ENV = "LANCAR_BENCH_TORCH_THREADS"
 # Hyper-parameter keys that are ours, not the SB3 constructor's.
 OWN_KEYS = {
-    "algorithm",
     "policy",
     "net_arch",
     "normalize_observations",
