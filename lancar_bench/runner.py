@@ -26,6 +26,7 @@ from lancar_bench.provenance import run_record
 from lancar_bench.registry import load_plugin
 from lancar_bench.run_lock import RunLock
 from lancar_bench.scheduling import evaluation_seconds, training_seconds
+from lancar_bench.shared_training import training_fingerprint, twin_files
 from lancar_bench.store import RunStore, read_folder, write_folder
 from lancar_bench.timing import timing_record
 
@@ -204,6 +205,7 @@ class MatrixRun:
         self.attempts: dict[str, int] = {}
         self.cells: dict[str, TrainCell | EvalCell] = {}
         self.waiting: dict[str, list[EvalCell]] = {}
+        self.twins: dict[str, list[TrainCell]] = {}  # source agent key -> agents sharing its training
         self.total = self.done = 0
 
     def run(self) -> RunOutcome:
@@ -217,13 +219,20 @@ class MatrixRun:
         self.total = len(todo_agents) + len(todo_cells)
         for cell in todo_cells:
             self.waiting.setdefault(cell.agent.key, []).append(cell)
+        sources = self.group_shared_trainings(agents)
+        self.notify("start", self.done, self.total, "", None)
         for agent in todo_agents:
+            if agent.key in sources:
+                continue  # trained as its source
             args = (self.config, agent, self.tensorboard)
             self.submit(Task(f"train:{agent.key}", train_task, args, cost=self.training_cost(agent)), agent)
         for agent in agents:
-            if self.store.agent_done(agent) and agent.key in self.waiting:
+            if self.store.agent_done(agent) and agent.key not in sources:
+                files = read_folder(self.store.agent_dir(agent))
+                self.submit_evaluations(agent, files)
+                self.commit_twins(agent, files)
+            elif self.store.agent_done(agent) and agent.key in self.waiting:
                 self.submit_evaluations(agent, read_folder(self.store.agent_dir(agent)))
-        self.notify("start", self.done, self.total, "", None)
         while self.executor.pending:
             for finished in self.executor.wait():
                 self.collect(finished)
@@ -248,6 +257,32 @@ class MatrixRun:
             args = (self.config, cell, self.run_id, shared)
             self.submit(Task(f"eval:{cell.key}", eval_task, args, cost=cost), cell)
 
+    def group_shared_trainings(self, agents: list[TrainCell]) -> dict[str, TrainCell]:
+        """Agents that are another's training (:mod:`lancar_bench.shared_training`): key -> that agent."""
+        first: dict[str, TrainCell] = {}
+        sources: dict[str, TrainCell] = {}
+        for agent in agents:
+            source = first.setdefault(training_fingerprint(training_config_for(self.config, agent)), agent)
+            if source is not agent:
+                sources[agent.key] = source
+                self.twins.setdefault(source.key, []).append(agent)
+        return sources
+
+    def commit_twins(self, source: TrainCell, files: dict[str, bytes]) -> None:
+        """Commit the agents that share ``source``'s training, and queue their evaluations."""
+        for twin in self.twins.get(source.key, []):
+            if self.store.agent_done(twin):
+                continue
+            self.store.commit_agent(
+                twin, twin_files(files, twin, training_config_for(self.config, twin), source)
+            )
+            self.outcome.trained.append(twin.key)
+            self.done += 1
+            self.notify(
+                "train", self.done, self.total, f"{twin.key} (as {source.key}: the same training)", None
+            )
+            self.submit_evaluations(twin, read_folder(self.store.agent_dir(twin)))
+
     def training_cost(self, agent: TrainCell) -> float:
         """Estimated seconds to train ``agent``."""
         return training_seconds(agent.backbone, training_config_for(self.config, agent).train_steps)
@@ -268,9 +303,17 @@ class MatrixRun:
             suffix = f" (after {tries} attempts)" if tries > 1 else ""
             self.outcome.failures[cell.key] = f"{finished.error}{suffix}"
             if isinstance(cell, TrainCell):
-                for orphan in self.waiting.pop(cell.key, []):
-                    self.outcome.failures[orphan.key] = f"not evaluated: agent {cell.key} failed to train"
+                for twin in self.twins.get(cell.key, []):
+                    self.outcome.failures[twin.key] = (
+                        f"not trained: it shares the training of {cell.key}, which failed"
+                    )
                     self.done += 1
+                for agent in (cell, *self.twins.get(cell.key, [])):
+                    for orphan in self.waiting.pop(agent.key, []):
+                        self.outcome.failures[orphan.key] = (
+                            f"not evaluated: agent {agent.key} failed to train"
+                        )
+                        self.done += 1
             self.store.record_failures(self.outcome.failures)
             kind = "failed"
         elif isinstance(cell, TrainCell):
@@ -279,6 +322,9 @@ class MatrixRun:
             self.outcome.trained.append(cell.key)
             seconds = result.timing.get("wall_seconds")
             self.submit_evaluations(cell, result.value)
+            self.notify(kind, self.done, self.total, cell.key, seconds)
+            self.commit_twins(cell, result.value)
+            return
         else:
             result = finished.value
             self.store.commit_cell(cell, result.value, result.timing)

@@ -8,15 +8,13 @@ no pack is an error, not a guess.
 
 from __future__ import annotations
 
-import itertools
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 
 from lancar_bench.context import terrain_levels
 from lancar_bench.errors import LancarError
-from lancar_bench.language.training_sentences import spoken_variant
+from lancar_bench.language.training_sentences import training_variants
 from lancar_bench.language.translation import Translation, Translator
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
-from lancar_bench.terrain import PROPERTY_NAMES
 
 
 class OracleTranslator(Translator):
@@ -31,7 +29,7 @@ class OracleTranslator(Translator):
             packs = load_all_scenarios()
         self._by_text: dict[str, tuple[str, ScenarioTerrain]] = {}
         for pack in packs:
-            for entry in (*pack.training, *training_sentences(pack), *pack.cases):
+            for entry in (*pack.training, *training_variants(pack), *pack.cases):
                 self._by_text.setdefault(self._key(entry.description), (pack.name, entry))
 
     @staticmethod
@@ -53,11 +51,3 @@ class OracleTranslator(Translator):
             for name, value in entry.terrain.as_dict().items()
         }
         return Translation(levels=levels, rationale=rationale)
-
-
-def training_sentences(pack: ScenarioPack) -> Iterator[ScenarioTerrain]:
-    """Every sentence the training episodes of ``pack`` can speak (``[training] spoken``)."""
-    for count in pack.training_spoken or ():
-        for properties in itertools.combinations(PROPERTY_NAMES, count):
-            for entry in pack.training:
-                yield spoken_variant(entry, properties)

@@ -6,14 +6,15 @@ These need the template describer, so they live in the language layer, above the
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import itertools
+from collections.abc import Iterator, Sequence
 from dataclasses import replace
 
 import numpy as np
 
 from lancar_bench.context import LEVELS, level_interval, value_to_level
 from lancar_bench.language.describe import TemplateDescriber
-from lancar_bench.scenarios import ScenarioTerrain
+from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
 from lancar_bench.terrain import PROPERTY_NAMES, Terrain
 
 
@@ -31,6 +32,19 @@ def spoken_variant(terrain: ScenarioTerrain, properties: Sequence[str]) -> Scena
     seed = (terrain.index or 0) * 100 + mask
     text = TemplateDescriber().describe(terrain.terrain, seed=seed, properties=chosen)
     return replace(terrain, description=text, informs=chosen)
+
+
+def training_variants(pack: ScenarioPack) -> Iterator[ScenarioTerrain]:
+    """Every sentence a training episode of ``pack`` can speak.
+
+    Each terrain's own sentence, and with ``[training] spoken``, each terrain under every subset of
+    properties of an allowed size (:func:`spoken_variant`).
+    """
+    yield from pack.training
+    for count in pack.training_spoken or ():
+        for properties in itertools.combinations(PROPERTY_NAMES, count):
+            for entry in pack.training:
+                yield spoken_variant(entry, properties)
 
 
 def sample_training_terrains(seed: int, count: int) -> list[ScenarioTerrain]:
