@@ -30,46 +30,8 @@ from sb3_contrib import ARS
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.monitor import Monitor
 
+from lancar_bench.backbones.actors import Actor, policy_actor
 from lancar_bench.backbones.normalise import RunningScaler
-
-Actor = Callable[[np.ndarray], np.ndarray]
-
-
-class LinearActor:
-    """SB3's deterministic ``predict`` of sb3-contrib's ``LinearPolicy``, without its per-call overhead.
-
-    The same ``F.linear`` on a batch of one in float32 and the same clip to the action box, so the
-    actions are SB3's to the last bit (a NumPy product differs in the last bit, and the simulation
-    turns that into a different walk); it skips SB3's conversions and checks (about 0.2 ms a step).
-    """
-
-    def __init__(self, weight: th.Tensor, low: np.ndarray, high: np.ndarray) -> None:
-        self.weight = weight.detach().clone()
-        self.low, self.high = np.asarray(low, np.float32), np.asarray(high, np.float32)
-
-    @classmethod
-    def of(cls, policy: Any) -> LinearActor | None:
-        """The actor of an ARS policy, or None when it is not a plain linear map (then use ``predict``)."""
-        layers = list(getattr(policy, "action_net", []))
-        linear = layers[0] if len(layers) == 1 else None
-        if not isinstance(linear, th.nn.Linear) or linear.bias is not None or policy.squash_output:
-            return None
-        space = policy.action_space
-        return cls(linear.weight, space.low, space.high)
-
-    def __call__(self, observation: np.ndarray) -> np.ndarray:
-        """The action for a normalised observation."""
-        with th.no_grad():
-            action = th.nn.functional.linear(th.from_numpy(observation)[None], self.weight)[0].numpy()
-        return np.clip(action, self.low, self.high)
-
-
-def policy_actor(policy: Any) -> Actor:
-    """A fast actor for ``policy`` where it is linear, else SB3's deterministic ``predict``."""
-    actor = LinearActor.of(policy)
-    if actor is not None:
-        return actor
-    return lambda observation: policy.predict(observation, deterministic=True)[0]
 
 
 class LoopARS(ARS):

@@ -162,6 +162,7 @@ class Sb3Backbone(Backbone):
         self.model: Any = None
         self.vec_env: Any = None
         self.normaliser: dict[str, Any] | None = None
+        self._actor: Any = None  # the policy as a plain function, made on first predict
         self._scaler: tuple[dict[str, Any], Any] | None = None  # (the normaliser it was made of, scaler)
 
     # ------------------------------------------------------------------ construction
@@ -218,6 +219,7 @@ class Sb3Backbone(Backbone):
         )
         self.curve = recorder.rows
         self.normaliser = self._normaliser_state()
+        self._actor = None  # the weights changed
 
     def _normaliser_state(self) -> dict[str, Any] | None:
         from stable_baselines3.common.vec_env import VecNormalize
@@ -245,11 +247,15 @@ class Sb3Backbone(Backbone):
         return self._scaler[1](observation)
 
     def predict(self, observation: np.ndarray, deterministic: bool = True) -> np.ndarray:
-        """The action for one raw observation."""
-        action, _ = self.model.predict(
-            self.normalise(np.asarray(observation, np.float32)), deterministic=deterministic
-        )
-        return action
+        """The action for one raw observation: SB3's, through a direct actor when deterministic."""
+        observation = self.normalise(np.asarray(observation, np.float32))
+        if not deterministic:
+            return self.model.predict(observation, deterministic=False)[0]
+        if self._actor is None:
+            from lancar_bench.backbones.actors import policy_actor
+
+            self._actor = policy_actor(self.model.policy)
+        return self._actor(observation)
 
     # ------------------------------------------------------------------ persistence
     def save(self, folder: Path) -> list[Path]:
@@ -291,7 +297,6 @@ class ARSBackbone(Sb3Backbone):
     def __init__(self, hyperparameters: Mapping[str, Any] | None = None) -> None:
         super().__init__(hyperparameters)
         self.async_eval: Any = None
-        self._actor: Any = None  # the policy as a plain function, made on first predict
 
     def build(self, make_env: EnvFactory, n_envs: int, seed: int) -> None:
         """One env in this process; with ``n_envs`` > 1, that many evaluation workers."""
@@ -302,14 +307,6 @@ class ARSBackbone(Sb3Backbone):
             builders = [_worker_env(make_env, rank + 1, self.hyperparameters) for rank in range(n_envs)]
             self.async_eval = AsyncEval(builders, self.model.policy)
             self.async_eval.seed(seed)
-
-    def predict(self, observation: np.ndarray, deterministic: bool = True) -> np.ndarray:
-        """The action for one raw observation: SB3's, through the actor training used."""
-        if self._actor is None:
-            from lancar_bench.backbones.ars_rollouts import policy_actor
-
-            self._actor = policy_actor(self.model.policy)
-        return self._actor(self.normalise(np.asarray(observation, np.float32)))
 
     def learn_kwargs(self) -> dict[str, Any]:
         """The evaluation workers, when there are any."""
@@ -323,7 +320,6 @@ class ARSBackbone(Sb3Backbone):
             super().learn(total_steps, on_progress, log_every)
         finally:
             self.async_eval = None  # sb3-contrib's learn() closes it
-            self._actor = None  # the weights changed
 
     def close(self) -> None:
         """Close envs and any evaluation workers."""
