@@ -30,6 +30,10 @@ from lancar_bench.timing import timing_record
 CURVE_COLUMNS = ("step", "episodes", "mean_episode_reward", "wall_seconds")
 
 
+RETIRED_HYPERPARAMETERS = frozenset({"algorithm"})
+"""Keys agents saved before 2026-12-15 may hold that no backbone table has any more (ignored on load)."""
+
+
 @dataclass(frozen=True)
 class TrainingConfig:
     """Everything that decides a trained agent; saved as ``config.json``."""
@@ -214,7 +218,11 @@ def load_agent(folder: Path) -> tuple[Any, TrainingConfig]:
         record = json.loads((folder / CONFIG_FILE).read_text())
     except FileNotFoundError:
         raise LancarError(f"{folder}: no {CONFIG_FILE}; not a trained agent folder") from None
-    config = TrainingConfig(**record["config"])
+    saved = dict(record["config"])
+    saved["hyperparameters"] = {
+        k: v for k, v in saved.get("hyperparameters", {}).items() if k not in RETIRED_HYPERPARAMETERS
+    }
+    config = TrainingConfig(**saved)
     from lancar_bench.registry import load_plugin
 
     backbone = load_plugin("backbones", config.backbone).load(folder, config.hyperparameters)
