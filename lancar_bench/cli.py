@@ -377,7 +377,7 @@ def train(
     ],
     out: Annotated[Path, typer.Option("--out", help="Folder for the trained agent (must not exist).")],
     preset: Annotated[
-        str, typer.Option("--preset", help="Budget: smoke, quick, standard, converged or paper.")
+        str, typer.Option("--preset", help="Budget: smoke, quick, standard or paper.")
     ] = "quick",
     seed: Annotated[int, typer.Option("--seed", help="Training seed.")] = 0,
     scenario: Annotated[str, typer.Option("--scenario", help="Scenario pack.")] = "lancar-paper",
@@ -480,7 +480,7 @@ def run(
     seeds: Annotated[int, typer.Option("--seeds", help="Training seeds per (method, backbone).")] = 1,
     episodes: Annotated[int, typer.Option("--episodes", help="Evaluation episodes per cell.")] = 16,
     preset: Annotated[
-        str, typer.Option("--preset", help="Budget: smoke, quick, standard, converged or paper.")
+        str, typer.Option("--preset", help="Budget: smoke, quick, standard or paper.")
     ] = "quick",
     workers: Annotated[
         int | None, typer.Option("--workers", min=1, help="Worker processes (default: cores).")

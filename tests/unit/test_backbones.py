@@ -48,7 +48,7 @@ def test_unknown_names_and_keys_are_clear_errors():
         resolve_config("dqn", "none")
     with pytest.raises(PluginError, match="unknown encoder 'index'; valid encoders are .*indexing"):
         resolve_config("ars", "index")
-    valid = "valid presets are smoke, quick, standard, converged, paper"
+    valid = "valid presets are smoke, quick, standard, paper"
     with pytest.raises(LancarError, match=f"unknown preset 'fast'; {valid}"):
         resolve_config("ars", "none", preset="fast")
     with pytest.raises(LancarError, match="unknown hyper-parameter 'n_deltas'; valid ones are .*n_delta"):
