@@ -31,7 +31,8 @@ class LinearActor:
     @classmethod
     def of(cls, policy: Any) -> LinearActor | None:
         """The actor of an ARS policy, or None when it is not a plain linear map (then use ``predict``)."""
-        layers = list(getattr(policy, "action_net", []))
+        net = getattr(policy, "action_net", None)  # sb3-contrib's ARS: a Sequential; PPO's is a Linear
+        layers = list(net) if isinstance(net, th.nn.Sequential) else []
         linear = layers[0] if len(layers) == 1 else None
         if not isinstance(linear, th.nn.Linear) or linear.bias is not None or policy.squash_output:
             return None

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import torch as th
 
-from lancar_bench.backbones.actors import LinearActor, PolicyActor
+from lancar_bench.backbones.actors import LinearActor, PolicyActor, policy_actor
 from lancar_bench.encoders.wrapper import ContextObservationWrapper
 from lancar_bench.training import load_agent, resolve_config, train
 
@@ -69,6 +69,8 @@ def test_the_fast_actor_gives_sb3s_actions_to_the_last_bit(tmp_path):
         with th.no_grad():
             expected = policy.predict(observation, deterministic=True)[0]
         np.testing.assert_array_equal(actor(observation), expected)
+        raw = rng.normal(0.0, 1.0, agent.model.policy.observation_space.shape).astype(np.float32)
+        np.testing.assert_array_equal(agent.predict(raw), actor(agent.normalise(raw)))
         raw = rng.normal(0.0, 1.0, policy.observation_space.shape).astype(np.float32)
         np.testing.assert_array_equal(agent.predict(raw), actor(agent.normalise(raw)))
 
@@ -78,8 +80,11 @@ def test_the_general_actor_gives_sb3s_predict_to_the_last_bit(tmp_path, backbone
     config = resolve_config(backbone, "embedding", preset="smoke", seed=0)
     agent, _ = load_agent(train(config, tmp_path / "a"))
     actor = PolicyActor(agent.model.policy)
+    assert isinstance(policy_actor(agent.model.policy), PolicyActor)  # not the ARS-only one
     rng = np.random.default_rng(1)
     for _ in range(20):
         observation = rng.normal(0.0, 2.0, agent.model.policy.observation_space.shape).astype(np.float32)
         expected = agent.model.predict(observation, deterministic=True)[0]
         np.testing.assert_array_equal(actor(observation), expected)
+        raw = rng.normal(0.0, 1.0, agent.model.policy.observation_space.shape).astype(np.float32)
+        np.testing.assert_array_equal(agent.predict(raw), actor(agent.normalise(raw)))
