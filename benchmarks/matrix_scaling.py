@@ -4,7 +4,7 @@ Usage::
 
     python benchmarks/matrix_scaling.py [--rounds 3] [--train-steps 16000] [--episode-steps 200]
 
-One small matrix (4 ARS agents: methods none, indexing, embedding, oracle; 2 cases of 4
+One small matrix (4 ARS agents: methods none and indexing, seeds 0 and 1; 2 cases of 4
 evaluation episodes) runs in every round on ``local`` with 1 worker, ``local`` with 2 and ``ray``
 with 2, in a rotating order so that drift on a noisy machine hits all three alike. Reported,
 as medians over rounds:
@@ -126,8 +126,9 @@ def main() -> None:
     config = resolve_run_config(
         "lancar-paper",
         "A,G",
-        "none,indexing,embedding,oracle",
+        "none,indexing",  # four distinct trainings (Oracle would share Embedding's: three)
         "ars",
+        seeds=2,
         episodes=args.episodes,
         preset="smoke",
         train_steps=args.train_steps,

@@ -41,9 +41,10 @@ class LinearActor:
 
     def __call__(self, observation: np.ndarray) -> np.ndarray:
         """The action for a normalised observation."""
-        with th.no_grad():
-            action = th.nn.functional.linear(th.from_numpy(observation)[None], self.weight)[0].numpy()
-        return np.clip(action, self.low, self.high)
+        # The weight is a detached copy, so no graph is recorded without a no_grad block (which
+        # costs as much as the product); min/max give np.clip's values for less.
+        action = th.nn.functional.linear(th.from_numpy(observation)[None], self.weight)[0].numpy()
+        return np.minimum(np.maximum(action, self.low), self.high)
 
 
 class PolicyActor:
