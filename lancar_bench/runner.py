@@ -226,13 +226,12 @@ class MatrixRun:
                 continue  # trained as its source
             args = (self.config, agent, self.tensorboard)
             self.submit(Task(f"train:{agent.key}", train_task, args, cost=self.training_cost(agent)), agent)
-        for agent in agents:
-            if self.store.agent_done(agent) and agent.key not in sources:
+        for agent in agents:  # trained before: its missing cells, and twins not yet committed
+            missing_twins = any(not self.store.agent_done(t) for t in self.twins.get(agent.key, []))
+            if self.store.agent_done(agent) and (agent.key in self.waiting or missing_twins):
                 files = read_folder(self.store.agent_dir(agent))
                 self.submit_evaluations(agent, files)
                 self.commit_twins(agent, files)
-            elif self.store.agent_done(agent) and agent.key in self.waiting:
-                self.submit_evaluations(agent, read_folder(self.store.agent_dir(agent)))
         while self.executor.pending:
             for finished in self.executor.wait():
                 self.collect(finished)
@@ -273,15 +272,14 @@ class MatrixRun:
         for twin in self.twins.get(source.key, []):
             if self.store.agent_done(twin):
                 continue
-            self.store.commit_agent(
-                twin, twin_files(files, twin, training_config_for(self.config, twin), source)
-            )
+            copy = twin_files(files, twin, training_config_for(self.config, twin), source)
+            self.store.commit_agent(twin, copy)
             self.outcome.trained.append(twin.key)
             self.done += 1
             self.notify(
                 "train", self.done, self.total, f"{twin.key} (as {source.key}: the same training)", None
             )
-            self.submit_evaluations(twin, read_folder(self.store.agent_dir(twin)))
+            self.submit_evaluations(twin, copy)
 
     def training_cost(self, agent: TrainCell) -> float:
         """Estimated seconds to train ``agent``."""

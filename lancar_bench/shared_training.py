@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -30,15 +31,22 @@ IGNORED = ("method", "encoder_options")
 
 def training_fingerprint(training: Any) -> str:
     """A digest of what decides the training of ``training`` (a resolved ``TrainingConfig``)."""
-    pack = load_scenario(training.scenario)
-    encoder = load_encoder(training.method, pack, **training.encoder_options)
-    digest = hashlib.sha256()
     settings = {k: v for k, v in training.as_dict().items() if k not in IGNORED}
-    digest.update(json.dumps(settings, sort_keys=True, default=str).encode())
-    digest.update(f"dim={encoder.dim}".encode())
+    digest = hashlib.sha256(json.dumps(settings, sort_keys=True, default=str).encode())
+    options = json.dumps(training.encoder_options, sort_keys=True, default=str)
+    digest.update(_context_digest(training.scenario, training.method, options))
+    return digest.hexdigest()[:16]
+
+
+@lru_cache(maxsize=64)
+def _context_digest(scenario: str, method: str, encoder_options: str) -> bytes:
+    """What the encoder gives every training sentence: computed once per run, not once per seed."""
+    pack = load_scenario(scenario)
+    encoder = load_encoder(method, pack, **json.loads(encoder_options))
+    digest = hashlib.sha256(f"dim={encoder.dim}".encode())
     for entry in training_variants(pack):
         digest.update(np.asarray(encoder.encode(entry, "train"), dtype=np.float32).tobytes())
-    return digest.hexdigest()[:16]
+    return digest.digest()
 
 
 def twin_files(

@@ -38,6 +38,11 @@ class SensorStatistics(RunningMeanStd):
         return twin
 
 
+def scale(observation: np.ndarray, mean: np.ndarray, std: np.ndarray, clip: float) -> np.ndarray:
+    """VecNormalize's ``clip((x - mean) / std)`` as float32; min/max give np.clip's values for less."""
+    return np.minimum(np.maximum((observation - mean) / std, -clip), clip).astype(np.float32)
+
+
 class ObservationScaler:
     """VecNormalize's observation scaling with fixed statistics: ``clip((x - mean) / sqrt(var + eps))``."""
 
@@ -53,9 +58,7 @@ class ObservationScaler:
 
     def __call__(self, observation: np.ndarray) -> np.ndarray:
         """The scaled observation, float32."""
-        scaled = (observation - self.mean) / self.std
-        # min/max rather than np.clip: the same values at a fraction of the call overhead.
-        return np.minimum(np.maximum(scaled, -self.clip), self.clip).astype(np.float32)
+        return scale(observation, self.mean, self.std, self.clip)
 
 
 class RunningScaler:
@@ -73,5 +76,4 @@ class RunningScaler:
         """Count ``observation`` in the statistics and return it scaled by them, float32."""
         stats = self.statistics
         stats.update_from_moments(observation, self._no_spread, 1)
-        scaled = (observation - stats.mean) / np.sqrt(stats.var + self.epsilon)
-        return np.minimum(np.maximum(scaled, -self.clip), self.clip).astype(np.float32)
+        return scale(observation, stats.mean, np.sqrt(stats.var + self.epsilon), self.clip)
