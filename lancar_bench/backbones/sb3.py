@@ -20,6 +20,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from lancar_bench.backbones.base import Backbone, EnvFactory, ProgressCallback, TrainingProgress
+from lancar_bench.errors import LancarError
 
 MODEL_FILE = "model.zip"
 NORMALISER_FILE = "normaliser.json"
@@ -32,7 +33,10 @@ OWN_KEYS = {
     "normalize_rewards",
     "terrain_selector",
     "action_noise_std",
+    "learning_rate_schedule",
 }
+# "linear": from learning_rate at the start of training to 0 at its end.
+LEARNING_RATE_SCHEDULES = ("constant", "linear")
 
 
 def set_torch_threads() -> int:
@@ -175,6 +179,16 @@ class Sb3Backbone(Backbone):
     def model_kwargs(self) -> dict[str, Any]:
         """Constructor arguments for the SB3 algorithm from the hyper-parameter table."""
         kwargs = {k: v for k, v in self.hyperparameters.items() if k not in OWN_KEYS}
+        schedule = self.hyperparameters.get("learning_rate_schedule", "constant")
+        if schedule not in LEARNING_RATE_SCHEDULES:
+            raise LancarError(
+                f"{self.name}: unknown learning_rate_schedule {schedule!r}; "
+                f"valid ones are {', '.join(LEARNING_RATE_SCHEDULES)}"
+            )
+        if schedule == "linear":
+            from stable_baselines3.common.utils import LinearSchedule
+
+            kwargs["learning_rate"] = LinearSchedule(float(kwargs["learning_rate"]), 0.0, end_fraction=1.0)
         if "net_arch" in self.hyperparameters:
             kwargs["policy_kwargs"] = {"net_arch": list(self.hyperparameters["net_arch"])}
         return kwargs
