@@ -21,6 +21,7 @@ while the generalists' run is still going, and the comparison printed once it ha
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import multiprocessing
 import statistics
@@ -94,12 +95,30 @@ def cached(task: tuple, cache: Path | None) -> tuple[str, int, dict[str, float],
     return data["kind"], data["seed"], data["means"], data["seconds"]
 
 
+def training_budget(preset: str, scenario: str) -> dict:
+    """What a preset decides of a No-Context ARS training: steps, episode limit, hyper-parameters."""
+    config = resolve_config("ars", "none", preset=preset, seed=0, scenario=scenario)
+    return {
+        "train_steps": config.train_steps,
+        "episode_steps": config.episode_steps,
+        "hyperparameters": config.hyperparameters,
+    }
+
+
+def budget_key(preset: str, scenario: str) -> str:
+    """``t<steps>-<hash>``: names a budget in cache files, so a changed preset is not reused."""
+    budget = training_budget(preset, scenario)
+    digest = hashlib.sha1(json.dumps(budget, sort_keys=True).encode()).hexdigest()[:8]
+    return f"t{budget['train_steps']}-{digest}"
+
+
 def cache_path(task: tuple, cache: Path | None) -> Path | None:
     """Where a task's result is kept: one JSON file named by everything that decides it."""
     if cache is None:
         return None
     kind, scenario, preset, seed, episodes, cases = task
-    return Path(cache) / f"{kind}__{scenario}__{preset}__s{seed}__e{episodes}__{'-'.join(cases)}.json"
+    name = f"{kind}__{scenario}__{preset}-{budget_key(preset, scenario)}__s{seed}__e{episodes}"
+    return Path(cache) / f"{name}__{'-'.join(cases)}.json"
 
 
 def run_task(task: tuple, cache: Path | None) -> tuple[str, int, dict[str, float], float]:
@@ -114,6 +133,27 @@ def run_task(task: tuple, cache: Path | None) -> tuple[str, int, dict[str, float
         kind, seed, means, seconds = result
         path.write_text(json.dumps({"kind": kind, "seed": seed, "means": means, "seconds": seconds}))
     return result
+
+
+def check_same_budget(run: Path, budget: dict) -> None:
+    """Exit unless every No-Context ARS agent of the run was trained with this budget."""
+    configs = sorted((Path(run) / "agents").glob("none__ars__s*/config.json"))
+    for path in configs:
+        saved = json.loads(path.read_text())["config"]
+        hyperparameters = {k: v for k, v in saved["hyperparameters"].items() if k != "algorithm"}
+        hyperparameters.setdefault("learning_rate_schedule", "constant")  # saved before the key existed
+        theirs = {k: saved[k] for k in ("train_steps", "episode_steps")} | hyperparameters
+        ours = {k: v for k, v in budget.items() if k != "hyperparameters"} | budget["hyperparameters"]
+        differ = [
+            f"{key} {theirs.get(key)!r} there, {ours.get(key)!r} here"
+            for key in sorted(set(theirs) | set(ours))
+            if theirs.get(key) != ours.get(key)
+        ]
+        if differ:
+            raise SystemExit(
+                f"{path.parent} was trained at another budget than these specialists "
+                f"({'; '.join(differ)}): compare them at the run's budget"
+            )
 
 
 def generalist_from_run(run: Path, cases: list[str]) -> dict[str, dict[int, float]]:
@@ -156,6 +196,9 @@ def main() -> None:
     for case in cases:
         pack.case(case)  # an unknown case names the valid ones before anything runs
 
+    budget = training_budget(args.preset, args.scenario)
+    if args.generalist_run is not None:
+        check_same_budget(args.generalist_run, budget)  # before anything trains
     tasks = [("specialist", args.scenario, args.preset, s, args.episodes, (c,)) for c in cases for s in seeds]
     if args.generalist_run is None:
         tasks += [("generalist", args.scenario, args.preset, s, args.episodes, tuple(cases)) for s in seeds]
@@ -174,6 +217,7 @@ def main() -> None:
                 )
 
     if args.generalist_run is not None:
+        check_same_budget(args.generalist_run, budget)
         generalist = generalist_from_run(args.generalist_run, cases)
     print()
     print("| case | ground | generalist (seeds) | specialist (seeds) | headroom |")

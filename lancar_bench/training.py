@@ -86,6 +86,7 @@ def resolve_config(
         backbone_class.default_hyperparameters(), budget.get("hyperparameters", {}), f"preset {preset}"
     )
     hp = merge_hyperparameters(hp, hyperparameters or {}, "--hp")
+    backbone_class.check_hyperparameters(hp)
     steps = int(train_steps if train_steps is not None else budget.get("train_steps", 0))
     limit = int(episode_steps if episode_steps is not None else table["episode_steps"])
     workers = int(n_envs if n_envs is not None else budget.get("n_envs", 1))

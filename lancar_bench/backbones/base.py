@@ -112,6 +112,13 @@ class Backbone(ABC):
         """
         return dict(backbone_table(cls.data_package, cls.name).get(PRESETS_KEY, {}).get(preset, {}))
 
+    @classmethod  # noqa: B027 - an optional hook
+    def check_hyperparameters(cls, hyperparameters: Mapping[str, Any]) -> None:
+        """Raise :class:`LancarError` naming a value this backbone cannot use.
+
+        Called when a training is configured; types are checked by :func:`merge_hyperparameters`.
+        """
+
     @property
     def terrain_selector(self) -> str:
         """How training episodes pick a terrain ("random" or "cycle")."""

@@ -180,11 +180,6 @@ class Sb3Backbone(Backbone):
         """Constructor arguments for the SB3 algorithm from the hyper-parameter table."""
         kwargs = {k: v for k, v in self.hyperparameters.items() if k not in OWN_KEYS}
         schedule = self.hyperparameters.get("learning_rate_schedule", "constant")
-        if schedule not in LEARNING_RATE_SCHEDULES:
-            raise LancarError(
-                f"{self.name}: unknown learning_rate_schedule {schedule!r}; "
-                f"valid ones are {', '.join(LEARNING_RATE_SCHEDULES)}"
-            )
         if schedule == "linear":
             from stable_baselines3.common.utils import LinearSchedule
 
@@ -192,6 +187,16 @@ class Sb3Backbone(Backbone):
         if "net_arch" in self.hyperparameters:
             kwargs["policy_kwargs"] = {"net_arch": list(self.hyperparameters["net_arch"])}
         return kwargs
+
+    @classmethod
+    def check_hyperparameters(cls, hyperparameters: Mapping[str, Any]) -> None:
+        """The step-size schedule must be one we know."""
+        schedule = hyperparameters.get("learning_rate_schedule", "constant")
+        if schedule not in LEARNING_RATE_SCHEDULES:
+            raise LancarError(
+                f"{cls.name}: unknown learning_rate_schedule {schedule!r}; "
+                f"valid ones are {', '.join(LEARNING_RATE_SCHEDULES)}"
+            )
 
     def make_vec_env(self, make_env: EnvFactory, n_envs: int) -> Any:
         """One env in this process (SAC, TD3 and the ARS master), normalised as configured."""

@@ -73,3 +73,21 @@ def test_the_observation_scaler_is_vecnormalizes_formula_to_the_last_bit():
         observation = rng.normal(0.0, 30.0, 41).astype(np.float32)
         expected = normaliser._normalize_obs(observation, rms).astype(np.float32)
         np.testing.assert_array_equal(scaler(observation), expected)
+
+
+def test_a_linear_step_size_schedule_falls_from_the_step_size_to_zero():
+    from stable_baselines3.common.utils import LinearSchedule
+
+    backbone = load_plugin("backbones", "ars")({"learning_rate_schedule": "linear"})
+    schedule = backbone.model_kwargs()["learning_rate"]
+    assert isinstance(schedule, LinearSchedule)
+    assert (schedule(1.0), schedule(0.5), schedule(0.0)) == (0.03, 0.015, 0.0)
+    assert load_plugin("backbones", "ars")().model_kwargs()["learning_rate"] == 0.03
+
+
+def test_the_standard_preset_anneals_ars_and_an_unknown_schedule_names_the_valid_ones():
+    standard = resolve_config("ars", "none", preset="standard")
+    assert standard.hyperparameters["learning_rate_schedule"] == "linear"
+    valid = "valid ones are constant, linear"
+    with pytest.raises(LancarError, match=f"unknown learning_rate_schedule 'cosine'; {valid}"):
+        resolve_config("ppo", "none", hyperparameters={"learning_rate_schedule": "cosine"})
