@@ -18,6 +18,8 @@ AGENTS_DIR = "agents"
 CELLS_DIR = "cells"
 TIMING_SUFFIX = ".timing.json"
 CURVE_FILE = "training_curve.csv"
+TRANSLATIONS_FILE = "translations.json"
+"""Every sentence a run's policies can be told, translated once by the run's translator."""
 
 
 def level_column(prop: str) -> str:

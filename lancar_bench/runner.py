@@ -23,8 +23,8 @@ from lancar_bench.executors import Executor, Finished, Task, make_executor
 from lancar_bench.layout import CONFIG_FILE, EpisodeRow
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell, eval_cells, train_cells
 from lancar_bench.provenance import run_record
-from lancar_bench.registry import load_plugin
 from lancar_bench.run_lock import RunLock
+from lancar_bench.run_translations import Table, prepare_translations, uses_translator
 from lancar_bench.scheduling import evaluation_seconds, training_seconds
 from lancar_bench.shared_training import training_fingerprint, twin_files
 from lancar_bench.store import RunStore, read_folder, write_folder
@@ -41,16 +41,19 @@ class Timed:
     timing: dict[str, Any]
 
 
-def uses_translator(method: str) -> bool:
-    """Whether the encoder ``method`` reads sentences through the run's translator."""
-    return bool(getattr(load_plugin("encoders", method), "uses_translator", False))
+def training_config_for(config: RunConfig, cell: TrainCell, translations: Table | None = None) -> Any:
+    """The :class:`~lancar_bench.training.TrainingConfig` of one agent of the run.
 
-
-def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
-    """The :class:`~lancar_bench.training.TrainingConfig` of one agent of the run."""
+    An encoder that reads sentences gets the run's translator and, when given, its ``translations``
+    (:mod:`lancar_bench.run_translations`), which it reads instead of translating.
+    """
     from lancar_bench.training import resolve_config
 
-    options = {"translator": config.translator} if uses_translator(cell.method) else {}
+    options: dict[str, Any] = {}
+    if uses_translator(cell.method):
+        options["translator"] = config.translator
+        if translations is not None:
+            options["translations"] = translations
     return resolve_config(
         cell.backbone,
         cell.method,
@@ -64,10 +67,13 @@ def training_config_for(config: RunConfig, cell: TrainCell) -> Any:
     )
 
 
-def train_task(config: RunConfig, cell: TrainCell, tensorboard: str | None = None) -> Timed:
+def train_task(
+    config: RunConfig, cell: TrainCell, tensorboard: str | None = None, translations: Table | None = None
+) -> Timed:
     """Worker: train one agent; return its folder's files (its config.json records the timing).
 
     ``tensorboard``: a folder (on the worker's machine) for TensorBoard logs, a run per agent.
+    ``translations``: the run's, so that the worker translates nothing.
     """
     import json
 
@@ -75,31 +81,50 @@ def train_task(config: RunConfig, cell: TrainCell, tensorboard: str | None = Non
 
     with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
         logs = Path(tensorboard) if tensorboard else None
-        folder = train(training_config_for(config, cell), Path(scratch) / cell.key, tensorboard=logs)
+        training = training_config_for(config, cell, translations)
+        folder = train(training, Path(scratch) / cell.key, tensorboard=logs)
         timing = json.loads((folder / CONFIG_FILE).read_text()).get("timing", {})
         return Timed(read_folder(folder), timing)
 
 
-def eval_task(config: RunConfig, cell: EvalCell, run_id: str, agent_files: dict[str, bytes]) -> Timed:
+def eval_task(
+    config: RunConfig,
+    cell: EvalCell,
+    run_id: str,
+    agent_files: dict[str, bytes],
+    translations: Table | None = None,
+) -> Timed:
     """Worker: evaluate one agent (given as its files) on one case; return the cell's episodes."""
     from lancar_bench.training import load_agent
 
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
         agent, training = load_agent(write_folder(Path(scratch) / cell.agent.key, agent_files))
-        rows = evaluate_cell(config, cell, run_id, agent, training)
+        rows = evaluate_cell(config, cell, run_id, agent, training, translations)
     return Timed(rows, timing_record(time.perf_counter() - start, sum(int(r["steps"]) for r in rows)))
 
 
 def evaluate_cell(
-    config: RunConfig, cell: EvalCell, run_id: str, agent: Any, training: Any
+    config: RunConfig,
+    cell: EvalCell,
+    run_id: str,
+    agent: Any,
+    training: Any,
+    translations: Table | None = None,
 ) -> list[dict[str, Any]]:
-    """The episodes of one agent on one case, as rows of ``episodes.csv``."""
+    """The episodes of one agent on one case, as rows of ``episodes.csv``.
+
+    With ``translations``, an encoder that reads sentences reads the run's (an agent trained before
+    runs kept them would otherwise translate the case again).
+    """
     from lancar_bench.evaluation import evaluate
     from lancar_bench.registry import load_scenario
 
     pack = load_scenario(config.scenario)
     case = pack.case(cell.case)
+    options = dict(training.encoder_options)
+    if translations is not None and uses_translator(cell.method):
+        options["translations"] = translations
     results = evaluate(
         agent.predict,
         pack,
@@ -108,7 +133,7 @@ def evaluate_cell(
         "eval",
         config.episodes,
         training.episode_steps,
-        encoder_options=training.encoder_options,
+        encoder_options=options,
         seed_base=config.evaluation_seed_base,
     )
     translator = config.translator if uses_translator(cell.method) else ""
@@ -181,7 +206,8 @@ def run_matrix(
             if not resuming:
                 store.begin(run_record(config, workers, run_id, executor))
             logs = str(Path(tensorboard).resolve()) if tensorboard is not None else None
-            return MatrixRun(config, store, run_id, chosen, retries, on_progress, logs).run()
+            translations = prepare_translations(config, store)
+            return MatrixRun(config, store, run_id, chosen, retries, on_progress, logs, translations).run()
 
 
 class MatrixRun:
@@ -196,9 +222,12 @@ class MatrixRun:
         retries: int,
         on_progress: ProgressHook | None,
         tensorboard: str | None = None,
+        translations: Table | None = None,
     ) -> None:
         self.config, self.store, self.run_id = config, store, run_id
-        self.tensorboard = tensorboard
+        self.tensorboard, self.translations = tensorboard, translations
+        # The table goes to every task; an executor with an object store keeps one copy.
+        self.shared_translations = executor.share(translations) if translations is not None else None
         self.executor, self.retries = executor, max(0, int(retries))
         self.notify: ProgressHook = on_progress or (lambda *args: None)
         self.outcome = RunOutcome()
@@ -224,7 +253,7 @@ class MatrixRun:
         for agent in todo_agents:
             if agent.key in sources:
                 continue  # trained as its source
-            args = (self.config, agent, self.tensorboard)
+            args = (self.config, agent, self.tensorboard, self.shared_translations)
             self.submit(Task(f"train:{agent.key}", train_task, args, cost=self.training_cost(agent)), agent)
         for agent in agents:  # trained before: its missing cells, and twins not yet committed
             missing_twins = any(not self.store.agent_done(t) for t in self.twins.get(agent.key, []))
@@ -251,9 +280,9 @@ class MatrixRun:
         if not cells:
             return
         shared = self.executor.share(files)
-        cost = evaluation_seconds(self.config.episodes, training_config_for(self.config, agent).episode_steps)
+        cost = evaluation_seconds(self.config.episodes, self.training_config(agent).episode_steps)
         for cell in cells:
-            args = (self.config, cell, self.run_id, shared)
+            args = (self.config, cell, self.run_id, shared, self.shared_translations)
             self.submit(Task(f"eval:{cell.key}", eval_task, args, cost=cost), cell)
 
     def group_shared_trainings(self, agents: list[TrainCell]) -> dict[str, TrainCell]:
@@ -261,7 +290,7 @@ class MatrixRun:
         first: dict[str, TrainCell] = {}
         sources: dict[str, TrainCell] = {}
         for agent in agents:
-            source = first.setdefault(training_fingerprint(training_config_for(self.config, agent)), agent)
+            source = first.setdefault(training_fingerprint(self.training_config(agent)), agent)
             if source is not agent:
                 sources[agent.key] = source
                 self.twins.setdefault(source.key, []).append(agent)
@@ -272,7 +301,7 @@ class MatrixRun:
         for twin in self.twins.get(source.key, []):
             if self.store.agent_done(twin):
                 continue
-            copy = twin_files(files, twin, training_config_for(self.config, twin), source)
+            copy = twin_files(files, twin, self.training_config(twin), source)
             self.store.commit_agent(twin, copy)
             self.outcome.trained.append(twin.key)
             self.done += 1
@@ -283,7 +312,11 @@ class MatrixRun:
 
     def training_cost(self, agent: TrainCell) -> float:
         """Estimated seconds to train ``agent``."""
-        return training_seconds(agent.backbone, training_config_for(self.config, agent).train_steps)
+        return training_seconds(agent.backbone, self.training_config(agent).train_steps)
+
+    def training_config(self, agent: TrainCell) -> Any:
+        """The resolved training configuration of ``agent``, with the run's translations."""
+        return training_config_for(self.config, agent, self.translations)
 
     def collect(self, finished: Finished) -> None:
         """Commit a result, retry a dead worker's task, or record a failure."""

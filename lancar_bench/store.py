@@ -38,6 +38,7 @@ from lancar_bench.layout import (
     FAILED_FILE,
     LOCK_FILE,
     TIMING_SUFFIX,
+    TRANSLATIONS_FILE,
 )
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell
 
@@ -177,6 +178,16 @@ class RunStore:
         """What ``failed.json`` holds (empty without one)."""
         path = self.root / FAILED_FILE
         return json.loads(path.read_text()) if path.is_file() else {}
+
+    # ------------------------------------------------------------------ translations
+    def read_translations(self) -> dict[str, Any] | None:
+        """What ``translations.json`` holds (None before the run wrote one)."""
+        path = self.root / TRANSLATIONS_FILE
+        return json.loads(path.read_text()) if path.is_file() else None
+
+    def write_translations(self, record: dict[str, Any]) -> None:
+        """Write ``translations.json`` atomically."""
+        write_text_atomic(self.root / TRANSLATIONS_FILE, json.dumps(record, indent=2, ensure_ascii=False))
 
     # ------------------------------------------------------------------ results
     def episodes(self) -> pd.DataFrame:

@@ -104,8 +104,9 @@ def fake_plugins(monkeypatch):
     extra = []
 
     def entry_points(group=None, **kw):
-        found = list(real(group=group, **kw)) if group else []
-        return found + [ep for ep in extra if ep.group == group]
+        if group is None:  # another library listing every group (fsspec does, on import)
+            return real(**kw)
+        return list(real(group=group, **kw)) + [ep for ep in extra if ep.group == group]
 
     monkeypatch.setattr(registry.metadata, "entry_points", entry_points)
     registry.load_scenario.cache_clear()

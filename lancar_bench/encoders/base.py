@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import ClassVar, Literal
+from collections.abc import Mapping
+from functools import partial
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 
+from lancar_bench.language.translation import TranslationTable, Translator
+from lancar_bench.registry import load_translator
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
 
 Phase = Literal["train", "eval"]
@@ -34,8 +38,10 @@ class ContextEncoder(ABC):
     order: ClassVar[int] = 100
     """Where the method stands among the rows of a table (the built-ins are 0 to 3)."""
     uses_translator: ClassVar[bool] = False
-    """Whether it reads sentences through a translator: then it takes ``translator=<name>``, and a run
-    passes its ``--translator`` to it and records the translator with its episodes."""
+    """Whether it reads sentences through a translator. Then it takes ``translator=<name>`` and
+    ``translations=<sentence: levels>`` and reads sentences through :func:`run_translator`: a run
+    translates every sentence once, before it starts (``translations.json``), passes the table, and
+    records its ``--translator`` with the episodes."""
 
     def __init__(self, pack: ScenarioPack) -> None:
         self.pack = pack
@@ -52,3 +58,20 @@ class ContextEncoder(ABC):
     def describe(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
         """The context levels the agent saw, for results tables (None where it saw none)."""
         return {}
+
+
+def run_translator(
+    translator: Translator | str = "lexicon",
+    translations: Mapping[str, Mapping[str, str | None]] | None = None,
+    translator_options: Mapping[str, Any] | None = None,
+) -> Translator:
+    """The translator an encoder with ``uses_translator`` reads sentences through.
+
+    With ``translations`` (a run's table), the table: sentences are never translated again, and only a
+    sentence it lacks loads ``translator`` (options ``translator_options``). Without it, ``translator``
+    itself (an instance, or a registered name).
+    """
+    if not isinstance(translator, str):
+        return translator if translations is None else TranslationTable(translations, lambda: translator)
+    named = partial(load_translator, translator, **(translator_options or {}))
+    return named() if translations is None else TranslationTable(translations, named)

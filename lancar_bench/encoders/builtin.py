@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 from lancar_bench.context import EMBEDDING_DIM, encode_levels
-from lancar_bench.encoders.base import ContextEncoder, Phase
+from lancar_bench.encoders.base import ContextEncoder, Phase, run_translator
 from lancar_bench.language.translation import Translation, Translator
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
 
@@ -55,6 +56,8 @@ class EmbeddingEncoder(ContextEncoder):
     Args:
         pack: the scenario pack.
         translator: a translator instance or registered name (default ``lexicon``).
+        translations: the levels of each sentence, as a run translated them once (its
+            ``translations.json``); then ``translator`` reads only sentences the table lacks.
         translator_options: options for a translator given by name (e.g. the llm's model).
     """
 
@@ -67,14 +70,11 @@ class EmbeddingEncoder(ContextEncoder):
         self,
         pack: ScenarioPack,
         translator: Translator | str = "lexicon",
+        translations: Mapping[str, Mapping[str, str | None]] | None = None,
         translator_options: dict[str, Any] | None = None,
     ) -> None:
         super().__init__(pack)
-        if isinstance(translator, str):
-            from lancar_bench.registry import load_translator
-
-            translator = load_translator(translator, **(translator_options or {}))
-        self.translator = translator
+        self.translator = run_translator(translator, translations, translator_options)
         self._cache: dict[str, Translation] = {}
 
     @property

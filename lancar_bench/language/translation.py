@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
 
 from lancar_bench.context import Levels, encode_levels, normalise_levels
+from lancar_bench.errors import LancarError
 from lancar_bench.terrain import PROPERTY_NAMES
 
 NO_GROUND_NOTICE = "the sentence says nothing about the ground; every property is unknown"
@@ -65,3 +67,37 @@ class Translator(ABC):
     def translate_many(self, texts: list[str]) -> list[Translation]:
         """Translate several sentences (plugins may batch)."""
         return [self.translate(text) for text in texts]
+
+
+class TranslationTable(Translator):
+    """Translations made once, read back: a run's ``translations.json`` as a translator.
+
+    Args:
+        levels: the levels of each sentence, as the run's translator gave them.
+        fallback: makes a translator for a sentence the table lacks (e.g. a case of another pack
+            given to a run's agent); without it, such a sentence is an error.
+    """
+
+    name = "table"
+
+    def __init__(
+        self,
+        levels: Mapping[str, Mapping[str, str | None]],
+        fallback: Callable[[], Translator] | None = None,
+    ) -> None:
+        self.levels = dict(levels)
+        self._fallback = fallback
+        self._translator: Translator | None = None
+
+    def translate(self, text: str) -> Translation:
+        """The recorded levels of ``text``; the fallback translator's for a sentence not recorded."""
+        if text in self.levels:
+            return Translation(self.levels[text])
+        if self._fallback is None:
+            raise LancarError(
+                f"{text!r} is not among the {len(self.levels)} sentences the run translated "
+                "(translations.json)"
+            )
+        if self._translator is None:
+            self._translator = self._fallback()
+        return self._translator.translate(text)

@@ -6,6 +6,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from lancar_bench.registry import load_scenario
+
 SMALL = [
     "--preset",
     "smoke",
@@ -59,6 +61,10 @@ def test_run_writes_episodes_tables_summary_figures_and_config(small_run):
     assert set(episodes[episodes.method == "embedding"].translator) == {"lexicon"}
     embedded = episodes[(episodes.method == "embedding") & (episodes.case == "G")]
     assert set(embedded.level_lateral_friction) == {"very low"}  # what the agent saw for the icy road
+    translations = json.loads((out / "translations.json").read_text())
+    told = {entry["sentence"]: entry["levels"] for entry in translations["translations"]}
+    assert translations["translator"]["name"] == "lexicon" and len(told) > 100  # training sentences too
+    assert told[load_scenario("lancar-paper").case("G").description]["lateral_friction"] == "very low"
     for name in ("table.tex", "table.md", "summary.md", "training_curves.png", "config.json"):
         assert (out / name).is_file(), name
     assert (out / "agents" / "embedding__ars__s0" / "model.zip").is_file()

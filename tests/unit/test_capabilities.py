@@ -7,12 +7,13 @@ import numpy as np
 
 from lancar_bench import labels
 from lancar_bench.context import EMBEDDING_DIM
-from lancar_bench.encoders.base import ContextEncoder
+from lancar_bench.encoders.base import ContextEncoder, run_translator
 from lancar_bench.language.lexicon import LexiconTranslator
 from lancar_bench.matrix import RunConfig, TrainCell
 from lancar_bench.provenance import translator_provenance
 from lancar_bench.registry import load_translator
-from lancar_bench.runner import training_config_for, uses_translator
+from lancar_bench.run_translations import uses_translator
+from lancar_bench.runner import training_config_for
 from tests.conftest import fake_entry_point
 
 HERE = "tests.unit.test_capabilities"
@@ -23,9 +24,9 @@ class SentenceLengthEncoder(ContextEncoder):
 
     name, label, order, uses_translator = "sentence-length", "Sentence length (ours)", 5, True
 
-    def __init__(self, pack, translator="lexicon"):
+    def __init__(self, pack, translator="lexicon", translations=None):
         super().__init__(pack)
-        self.translator = load_translator(translator) if isinstance(translator, str) else translator
+        self.translator = run_translator(translator, translations)
 
     @property
     def dim(self):
@@ -64,6 +65,10 @@ def test_a_third_party_encoder_that_reads_sentences_gets_the_runs_translator(fak
     assert uses_translator("sentence-length") and not uses_translator("oracle")
     assert training.encoder_options == {"translator": "recorded"}
     assert training_config_for(config, TrainCell("none", "ars", 0)).encoder_options == {}
+    table = {"icy road": {"lateral_friction": "very low"}}
+    with_table = training_config_for(config, TrainCell("sentence-length", "ars", 0), table)
+    assert with_table.encoder_options == {"translator": "recorded", "translations": table}
+    assert training_config_for(config, TrainCell("oracle", "ars", 0), table).encoder_options == {}
 
 
 def test_tables_name_and_order_methods_and_backbones_as_the_plugins_say(fake_plugins):
