@@ -6,7 +6,7 @@ Usage::
         --seed 100 --out results/plateau/embedding__ars__s100          # ~28 min on one core
     python benchmarks/ars_plateau.py results/plateau/embedding__ars__s100 [--run results/reference]
 
-For a budget T, the gain is ``lancar_bench.statistics.last_fifth_gain`` of the curve cut at T: the
+For a budget T, the gain is ``lancar_bench.reporting.statistics.last_fifth_gain`` of the curve cut at T: the
 mean training reward over the last tenth of the steps against the tenth that ends at 80%. A
 plateau is a gain under 2%. With ``--run``, the run's agents' curves (the mean over seeds per
 method) are drawn beside the long one and their gains printed. Writes ``plateau.png`` next to the
@@ -20,8 +20,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from lancar_bench.figures import load_curves
-from lancar_bench.statistics import last_fifth_gain, mean_curve
+from lancar_bench.reporting.figures import load_curves
+from lancar_bench.reporting.statistics import last_fifth_gain, mean_curve
 
 BUDGETS = (192_000, 320_000, 400_000, 480_000, 640_000, 800_000, 960_000)
 

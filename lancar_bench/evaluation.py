@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from lancar_bench.encoders.base import Phase
+from lancar_bench.encoders.wrapper import make_context_env
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
 from lancar_bench.seeds import EVALUATION_SEED_BASE, evaluation_seeds
 
@@ -65,8 +66,6 @@ def evaluate(
     env_options: Mapping[str, Any] | None = None,
 ) -> list[EpisodeResult]:
     """``episodes`` episodes on each of ``terrains``, the policy seeing ``method``'s context."""
-    from lancar_bench.encoders.wrapper import make_context_env
-
     env = make_context_env(pack, method, terrains, phase, episode_steps, encoder_options, env_options)
     results = []
     try:

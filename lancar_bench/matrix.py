@@ -15,6 +15,7 @@ from typing import Any
 
 from lancar_bench.errors import LancarError
 from lancar_bench.presets import check_preset
+from lancar_bench.registry import load_scenario, resolve
 from lancar_bench.seeds import EVALUATION_SEED_BASE
 
 DEFAULT_METHODS = ("none", "indexing", "embedding", "oracle")
@@ -123,8 +124,6 @@ def resolve_run_config(
     episode_steps: int | None = None,
 ) -> RunConfig:
     """Validate every name against the registry and the scenario; fill the defaults."""
-    from lancar_bench.registry import load_scenario, resolve
-
     pack = load_scenario(scenario)
     chosen_cases = split_names(cases) or [case.id for case in pack.cases]
     for case_id in chosen_cases:

@@ -94,15 +94,20 @@ def rollout(
     return summary, frames
 
 
+def check_gif_path(path: Path, what: str = "output") -> Path:
+    """``path`` if it names a GIF; otherwise a :class:`LancarError` naming it."""
+    if Path(path).suffix.lower() != ".gif":
+        raise LancarError(f"{what} {str(path)!r} must end in .gif")
+    return Path(path)
+
+
 def write_gif(frames: Sequence[np.ndarray], path: Path, fps: float) -> None:
     """Write ``frames`` as a looping GIF, atomically: a partial file never appears at ``path``."""
     from PIL import Image
 
     if not frames:
         raise LancarError("no frames to write")
-    path = Path(path)
-    if path.suffix.lower() != ".gif":
-        raise LancarError(f"output {str(path)!r} must end in .gif")
+    path = check_gif_path(Path(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     images = [Image.fromarray(frame) for frame in frames]
     with atomic_path(path, suffix=".gif") as temporary:

@@ -19,16 +19,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from lancar_bench.evaluation import evaluate
 from lancar_bench.executors import Executor, Finished, Task, make_executor
 from lancar_bench.layout import CONFIG_FILE, EpisodeRow
 from lancar_bench.matrix import EvalCell, RunConfig, TrainCell, eval_cells, train_cells
 from lancar_bench.provenance import run_record
+from lancar_bench.registry import load_scenario
 from lancar_bench.run_lock import RunLock
 from lancar_bench.run_translations import Table, prepare_translations, uses_translator
 from lancar_bench.scheduling import evaluation_seconds, training_seconds
 from lancar_bench.shared_training import training_fingerprint, twin_files
 from lancar_bench.store import RunStore, read_folder, write_folder
 from lancar_bench.timing import timing_record
+from lancar_bench.training import load_agent, resolve_config, train
 
 DEFAULT_RETRIES = 2
 
@@ -47,8 +50,6 @@ def training_config_for(config: RunConfig, cell: TrainCell, translations: Table 
     An encoder that reads sentences gets the run's translator and, when given, its ``translations``
     (:mod:`lancar_bench.run_translations`), which it reads instead of translating.
     """
-    from lancar_bench.training import resolve_config
-
     options: dict[str, Any] = {}
     if uses_translator(cell.method):
         options["translator"] = config.translator
@@ -77,8 +78,6 @@ def train_task(
     """
     import json
 
-    from lancar_bench.training import train
-
     with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
         logs = Path(tensorboard) if tensorboard else None
         training = training_config_for(config, cell, translations)
@@ -95,8 +94,6 @@ def eval_task(
     translations: Table | None = None,
 ) -> Timed:
     """Worker: evaluate one agent (given as its files) on one case; return the cell's episodes."""
-    from lancar_bench.training import load_agent
-
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
         agent, training = load_agent(write_folder(Path(scratch) / cell.agent.key, agent_files))
@@ -117,9 +114,6 @@ def evaluate_cell(
     With ``translations``, an encoder that reads sentences reads the run's (an agent trained before
     runs kept them would otherwise translate the case again).
     """
-    from lancar_bench.evaluation import evaluate
-    from lancar_bench.registry import load_scenario
-
     pack = load_scenario(config.scenario)
     case = pack.case(cell.case)
     options = dict(training.encoder_options)

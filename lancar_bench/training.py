@@ -21,10 +21,13 @@ from typing import Any
 import gymnasium as gym
 
 from lancar_bench.atomic import atomic_folder
+from lancar_bench.backbones.base import merge_hyperparameters
+from lancar_bench.encoders.wrapper import make_context_env
 from lancar_bench.errors import LancarError
 from lancar_bench.layout import CONFIG_FILE, CURVE_FILE
 from lancar_bench.presets import check_preset
 from lancar_bench.provenance import package_versions
+from lancar_bench.registry import load_plugin, load_scenario, resolve
 from lancar_bench.timing import timing_record
 
 CURVE_COLUMNS = ("step", "episodes", "mean_episode_reward", "wall_seconds")
@@ -69,9 +72,6 @@ def resolve_config(
     env_options: Mapping[str, Any] | None = None,
 ) -> TrainingConfig:
     """Check every name and merge backbone defaults, the preset and explicit overrides."""
-    from lancar_bench.backbones.base import merge_hyperparameters
-    from lancar_bench.registry import load_plugin, load_scenario, resolve
-
     table = check_preset(preset)
     resolve("encoders", method)
     backbone_class = load_plugin("backbones", backbone)
@@ -126,9 +126,6 @@ class TrainingEnvFactory:
         def build() -> gym.Env:
             from stable_baselines3.common.monitor import Monitor
 
-            from lancar_bench.encoders.wrapper import make_context_env
-            from lancar_bench.registry import load_scenario
-
             pack = load_scenario(self.scenario)
             env = make_context_env(
                 pack,
@@ -157,8 +154,6 @@ def write_curve(path: Path, rows: list[Any]) -> None:
 
 def build_backbone(config: TrainingConfig) -> Any:
     """An untrained backbone with the config's hyper-parameters."""
-    from lancar_bench.registry import load_plugin
-
     return load_plugin("backbones", config.backbone)(config.hyperparameters)
 
 
@@ -224,7 +219,6 @@ def load_agent(folder: Path) -> tuple[Any, TrainingConfig]:
         k: v for k, v in saved.get("hyperparameters", {}).items() if k not in RETIRED_HYPERPARAMETERS
     }
     config = TrainingConfig(**saved)
-    from lancar_bench.registry import load_plugin
 
     backbone = load_plugin("backbones", config.backbone).load(folder, config.hyperparameters)
     return backbone, config

@@ -71,7 +71,7 @@ def _normalised(vec_env: Any, hyperparameters: Mapping[str, Any]) -> Any:
         norm_reward=bool(hyperparameters.get("normalize_rewards")),
     )
     if normalised.norm_obs:
-        from lancar_bench.backbones.normalise import SensorStatistics
+        from lancar_bench.backbones.normalise import SensorStatistics  # SB3: imported when training
 
         shape = normalised.obs_rms.mean.shape
         normalised.obs_rms = SensorStatistics(shape, context_dim(vec_env), normalised.epsilon)
@@ -260,7 +260,7 @@ class Sb3Backbone(Backbone):
         if self.normaliser is None:
             return observation
         if self._scaler is None or self._scaler[0] is not self.normaliser:
-            from lancar_bench.backbones.normalise import ObservationScaler
+            from lancar_bench.backbones.normalise import ObservationScaler  # SB3, on first use
 
             self._scaler = (self.normaliser, ObservationScaler.of_state(self.normaliser))
         return self._scaler[1](observation)
@@ -271,7 +271,7 @@ class Sb3Backbone(Backbone):
         if not deterministic:
             return self.model.predict(observation, deterministic=False)[0]
         if self._actor is None:
-            from lancar_bench.backbones.actors import policy_actor
+            from lancar_bench.backbones.actors import policy_actor  # torch, on first use
 
             self._actor = policy_actor(self.model.policy)
         return self._actor(observation)

@@ -12,6 +12,7 @@ from gymnasium import spaces
 from lancar_bench.encoders.base import PHASES, ContextEncoder, Phase
 from lancar_bench.errors import LancarError
 from lancar_bench.language.training_sentences import spoken_variant
+from lancar_bench.registry import load_encoder
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain, check_spoken
 from lancar_bench.terrain import PROPERTY_NAMES
 
@@ -156,7 +157,6 @@ def make_context_env(
     Training envs speak of the pack's ``training_spoken`` properties per episode.
     """
     import lancar_bench
-    from lancar_bench.registry import load_encoder
 
     encoder = load_encoder(method, pack, **dict(encoder_options or {}))
     env = gym.make(lancar_bench.ENV_ID, max_episode_steps=episode_steps, **dict(env_options or {}))

@@ -19,7 +19,7 @@ def check_executor(name: str, ray_address: str | None = None) -> None:
     if ray_address is not None and name != "ray":
         raise LancarError(f"--ray-address {ray_address!r} needs --executor ray (got --executor {name})")
     if name == "ray":
-        from lancar_bench.executors.ray_executor import check_ray_installed
+        from lancar_bench.executors.ray_executor import check_ray_installed  # Ray is an extra
 
         check_ray_installed()
 
@@ -28,7 +28,7 @@ def make_executor(name: str, workers: int, run_folder: Path, ray_address: str | 
     """The executor ``name`` for ``workers`` parallel tasks (checked by :func:`check_executor`)."""
     check_executor(name, ray_address)
     if name == "local":
-        from lancar_bench.executors.local import LocalExecutor
+        from lancar_bench.executors.local import LocalExecutor  # each executor on its own use
 
         return LocalExecutor(workers)
     from lancar_bench.executors.ray_executor import RayExecutor

@@ -12,6 +12,7 @@ import random
 from collections.abc import Mapping, Sequence
 
 from lancar_bench.context import LEVELS, Levels, terrain_levels
+from lancar_bench.errors import LancarError
 from lancar_bench.terrain import PROPERTY_NAMES, PROPERTY_SPACE, Terrain
 
 OPENINGS = (
@@ -93,7 +94,7 @@ class LLMDescriber:
     name = "llm"
 
     def __init__(self, client: object | None = None, **client_options: object) -> None:
-        from lancar_bench.language.llm_client import ChatClient
+        from lancar_bench.language.llm_client import ChatClient  # the openai client, only for the llm
 
         self.client = client if client is not None else ChatClient(**client_options)  # type: ignore[arg-type]
 
@@ -102,7 +103,18 @@ class LLMDescriber:
         levels: Levels = terrain_levels(subject) if isinstance(subject, Terrain) else dict(subject)
         answer = self.client.complete(describe_prompt(levels)).strip()  # type: ignore[attr-defined]
         if not answer:
-            from lancar_bench.language.llm_client import LLMError
+            from lancar_bench.language.llm_client import LLMError  # as above
 
             raise LLMError("the model returned an empty description")
         return answer.splitlines()[0].strip()
+
+
+DESCRIBERS = {"template": TemplateDescriber, "llm": LLMDescriber}
+"""Describers by name: ``template`` (offline, the default) and ``llm``."""
+
+
+def describer_class(name: str) -> type[TemplateDescriber] | type[LLMDescriber]:
+    """The describer called ``name``; an unknown name lists the valid ones."""
+    if name not in DESCRIBERS:
+        raise LancarError(f"unknown describer {name!r}; valid describers are {', '.join(DESCRIBERS)}")
+    return DESCRIBERS[name]

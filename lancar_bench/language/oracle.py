@@ -14,6 +14,7 @@ from lancar_bench.context import terrain_levels
 from lancar_bench.errors import LancarError
 from lancar_bench.language.training_sentences import training_variants
 from lancar_bench.language.translation import Translation, Translator
+from lancar_bench.registry import load_all_scenarios
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain
 
 
@@ -24,8 +25,6 @@ class OracleTranslator(Translator):
 
     def __init__(self, packs: Iterable[ScenarioPack] | None = None) -> None:
         if packs is None:
-            from lancar_bench.registry import load_all_scenarios
-
             packs = load_all_scenarios()
         self._by_text: dict[str, tuple[str, ScenarioTerrain]] = {}
         for pack in packs:

@@ -5,16 +5,9 @@ import pandas as pd
 import pytest
 
 from lancar_bench.errors import LancarError
-from lancar_bench.report import (
-    aggregate,
-    bootstrap_ci,
-    comparisons,
-    interquartile_mean,
-    paper_table,
-    summary_markdown,
-    to_latex,
-    to_markdown,
-)
+from lancar_bench.reporting.statistics import aggregate, bootstrap_ci, interquartile_mean
+from lancar_bench.reporting.summary import comparisons, summary_markdown
+from lancar_bench.reporting.tables import paper_table, to_latex, to_markdown
 
 PAPER_CSV = Path(__file__).resolve().parents[3] / "shared" / "reference" / "paper_table3.csv"
 

@@ -5,9 +5,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from lancar_bench.figures import plot_aggregates, plot_training_curves
-from lancar_bench.report import summary_markdown
-from lancar_bench.statistics import compare, last_fifth_gain, probability_of_improvement, score_matrix
+from lancar_bench.reporting.figures import plot_aggregates, plot_training_curves
+from lancar_bench.reporting.statistics import (
+    compare,
+    last_fifth_gain,
+    probability_of_improvement,
+    score_matrix,
+)
+from lancar_bench.reporting.summary import summary_markdown
 
 
 def episodes(offsets: dict[str, float], seeds=range(5), cases="ABCDE", spread=10.0, level="low"):

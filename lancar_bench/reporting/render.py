@@ -8,19 +8,23 @@ import pandas as pd
 
 from lancar_bench.atomic import write_text_atomic
 from lancar_bench.errors import LancarError
-from lancar_bench.figures import load_curves, plot_aggregates, plot_training_curves
 from lancar_bench.layout import EPISODES_FILE
-from lancar_bench.report import normalise_results, summary_markdown, to_latex, to_markdown
+from lancar_bench.reporting.figures import load_curves, plot_aggregates, plot_training_curves
+from lancar_bench.reporting.summary import summary_markdown
+from lancar_bench.reporting.tables import Results, to_latex, to_markdown
 from lancar_bench.store import RunStore
 
 
-def write_tables(frame: pd.DataFrame, out_dir: Path, curves: pd.DataFrame | None = None) -> list[Path]:
+def write_tables(
+    frame: pd.DataFrame | Results, out_dir: Path, curves: pd.DataFrame | None = None
+) -> list[Path]:
     """``table.tex``, ``table.md`` and ``summary.md`` for a results table (and its training curves)."""
     out_dir = Path(out_dir)
+    results = Results.of(frame)  # aggregated once for all three
     outputs = {
-        "table.tex": to_latex(frame),
-        "table.md": to_markdown(frame),
-        "summary.md": summary_markdown(frame, curves),
+        "table.tex": to_latex(results),
+        "table.md": to_markdown(results),
+        "summary.md": summary_markdown(results, curves),
     }
     for name, text in outputs.items():
         write_text_atomic(out_dir / name, text)
@@ -48,5 +52,4 @@ def render_from_csv(path: Path, out_dir: Path) -> list[Path]:
         raise LancarError(f"no such file: {path}") from None
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as error:
         raise LancarError(f"{path}: not a CSV table ({error})") from None
-    normalise_results(frame, source=str(path))
-    return write_tables(frame, out_dir)
+    return write_tables(Results.of(frame, source=str(path)), out_dir)

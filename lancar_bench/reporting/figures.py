@@ -9,7 +9,9 @@ import pandas as pd
 from lancar_bench.labels import BACKBONES, METHODS, backbone_label, method_label, ordered
 from lancar_bench.layout import CURVE_FILE
 from lancar_bench.matrix import TrainCell
-from lancar_bench.statistics import mean_curve
+from lancar_bench.reporting.inputs import normalise_results
+from lancar_bench.reporting.statistics import aggregate_interval, aggregate_score, mean_curve, score_matrix
+from lancar_bench.reporting.tables import case_groups
 
 
 def load_curves(agents_dir: Path) -> pd.DataFrame:
@@ -102,15 +104,12 @@ def plot_aggregates(episodes: pd.DataFrame, out_dir: Path) -> list[Path]:
     """``aggregates.png``: each method's aggregate score per context level with its 95% interval.
 
     One panel per backbone; intervals from the stratified bootstrap over training seeds
-    (:mod:`lancar_bench.statistics`).
+    (:mod:`lancar_bench.reporting.statistics`).
     """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from lancar_bench.report import case_groups, normalise_results
-    from lancar_bench.statistics import aggregate_interval, aggregate_score, score_matrix
 
     if episodes.empty or "seed" not in episodes.columns:
         return []

@@ -1,4 +1,4 @@
-"""How ``lancar-bench run`` shows its progress: Rich bars on a terminal, plain lines in a log."""
+"""How commands show progress: Rich bars on a terminal (`train`, `run`), plain lines in a log (`run`)."""
 
 from __future__ import annotations
 
@@ -16,18 +16,23 @@ from lancar_bench.run_status import duration, run_status
 TASK_EVENTS = {"train": "trained", "eval": "evaluated", "failed": "failed", "retry": "retrying"}
 
 
+def progress_bar(console: Console, field: str) -> Progress:
+    """A bar with a description, done/total, one text field and the time remaining."""
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn(field),
+        TimeRemainingColumn(),
+    )
+    return Progress(*columns, console=console)
+
+
 class TerminalProgress:
     """A Rich progress bar over the run's tasks (for a terminal)."""
 
     def __init__(self, console: Console) -> None:
-        columns = (
-            TextColumn("[bold]{task.description}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("{task.fields[cell]}"),
-            TimeRemainingColumn(),
-        )
-        self.progress = Progress(*columns, console=console)
+        self.progress = progress_bar(console, "{task.fields[cell]}")
         self.task = self.progress.add_task("cells", total=None, cell="")
 
     def __enter__(self) -> TerminalProgress:

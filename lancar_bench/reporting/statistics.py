@@ -20,6 +20,9 @@ import numpy as np
 import pandas as pd
 
 BOOTSTRAP_REPS = 5_000
+"""Replicates of a comparison's stratified bootstrap."""
+CELL_BOOTSTRAP_REPS = 10_000
+"""Replicates of one cell's interval over seeds (one method, backbone and case) in the tables."""
 BOOTSTRAP_SEED = 0
 CONFIDENCE = 0.95
 
@@ -200,3 +203,60 @@ def last_fifth_gain(curve: pd.DataFrame) -> float | None:
     if late.empty or before.empty or before.mean() == 0:
         return None
     return float(100.0 * (late.mean() - before.mean()) / abs(before.mean()))
+
+
+# ---------------------------------------------------------------- cells of the tables
+def bootstrap_ci(
+    values: np.ndarray, reps: int = CELL_BOOTSTRAP_REPS, seed: int = BOOTSTRAP_SEED
+) -> tuple[float, float]:
+    """95% percentile-bootstrap interval of the mean (seeded, so it is the same every run)."""
+    values = np.asarray(values, dtype=float)
+    if len(values) < 2:
+        return float(values.mean()), float(values.mean())
+    rng = np.random.default_rng(seed)
+    means = rng.choice(values, size=(reps, len(values)), replace=True).mean(axis=1)
+    low, high = np.percentile(means, [2.5, 97.5])
+    return float(low), float(high)
+
+
+def interquartile_mean(values: np.ndarray) -> float:
+    """Mean of the middle 50% of the values (rliable's IQM)."""
+    values = np.sort(np.asarray(values, dtype=float))
+    n = len(values)
+    cut = int(np.floor(0.25 * n))
+    middle = values[cut : n - cut] if n - 2 * cut > 0 else values
+    return float(middle.mean())
+
+
+def aggregate(frame: pd.DataFrame) -> pd.DataFrame:
+    """One row per (method, backbone, case): mean reward and, with seeds, CI and IQM.
+
+    ``frame`` is either episode-level (``reward`` and ``seed`` columns) or already a cell table
+    (``mean_episodic_reward``).
+    """
+    if "reward" in frame.columns and "seed" in frame.columns:
+        per_seed = (
+            frame.groupby(["method", "backbone", "case", "context_level", "seed"], as_index=False)["reward"]
+            .mean()
+            .rename(columns={"reward": "mean_episodic_reward"})
+        )
+    else:
+        per_seed = frame.assign(seed=0)
+    rows = []
+    for key, group in per_seed.groupby(["method", "backbone", "case", "context_level"]):
+        scores = group["mean_episodic_reward"].to_numpy()
+        low, high = bootstrap_ci(scores)
+        rows.append(
+            {
+                "method": key[0],
+                "backbone": key[1],
+                "case": key[2],
+                "context_level": key[3],
+                "mean_episodic_reward": float(scores.mean()),
+                "seeds": len(scores),
+                "ci_low": low,
+                "ci_high": high,
+                "iqm": interquartile_mean(scores),
+            }
+        )
+    return pd.DataFrame(rows)
