@@ -43,9 +43,8 @@ def labelled_sets() -> dict[str, list[tuple[str, dict[str, str | None], bool]]]:
     pack = load_scenario("lancar-paper")
     sets: dict[str, list] = defaultdict(list)
     for case in pack.cases:
-        sets[f"paper {case.level}-level (A-E)" if case.level == "low" else "paper high-level (F-J)"].append(
-            (case.description, case.expected_levels, True)
-        )
+        name = "paper low-level (A-E)" if case.context_level == "low" else "paper high-level (F-J)"
+        sets[name].append((case.description, case.expected_levels, True))
     for label, path in SETS.items():
         for item in tomllib.loads(path.read_text())["sentences"]:
             expected = {name: item["expected"].get(name) for name in PROPERTY_NAMES}

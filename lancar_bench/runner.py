@@ -136,7 +136,7 @@ def evaluate_cell(
             run_id=run_id,
             scenario=config.scenario,
             case=cell.case,
-            context_level=case.level,
+            context_level=case.context_level,
             method=cell.method,
             backbone=cell.backbone,
             seed=cell.seed,

@@ -19,7 +19,7 @@ A pack is a TOML file (the paper's is ``scenarios/lancar-paper.toml``)::
 
     [[cases]]
     id = "A"
-    level = "low"                 # "low" (property words) or "high" (a scene)
+    context_level = "low"         # "low" (property words) or "high" (a scene); formerly "level"
     name = "..."
     text = "This environment has no restitution when collision, ..."
     terrain = { ... }             # all five properties: the physical ground truth
@@ -74,7 +74,8 @@ class ScenarioTerrain:
     terrain: Terrain
     description: str
     index: int | None = None
-    level: str = "low"
+    context_level: str = "low"
+    """How the sentence speaks: "low" (property words, cases A–E) or "high" (a scene, F–J)."""
     name: str = ""
     informs: tuple[str, ...] = PROPERTY_NAMES
     why: Mapping[str, str] = field(default_factory=dict)
@@ -190,10 +191,14 @@ def _terrain_entry(
         terrain = Terrain.from_mapping(values)
     except LancarError as error:
         raise ScenarioError(f"{source}: {where}: field 'terrain': {error}") from None
-    level = entry.get("level", default_level)
+    if "context_level" in entry and "level" in entry:
+        raise ScenarioError(f"{source}: {where}: give 'context_level' or its former name 'level', not both")
+    key = "level" if "level" in entry else "context_level"  # "level": the field's former name
+    level = entry.get(key, default_level)
     if level not in CONTEXT_LEVELS:
         raise ScenarioError(
-            f"{source}: {where}: field 'level' is {level!r}; valid levels are {', '.join(CONTEXT_LEVELS)}"
+            f"{source}: {where}: field '{key}' is {level!r}; valid context levels are "
+            f"{', '.join(CONTEXT_LEVELS)}"
         )
     informs = tuple(entry.get("informs", PROPERTY_NAMES))
     unknown = [p for p in informs if p not in PROPERTY_NAMES]
@@ -207,7 +212,7 @@ def _terrain_entry(
         terrain=terrain,
         description=text,
         index=index,
-        level=level,
+        context_level=level,
         name=str(entry.get("name", "")),
         informs=informs,
         why=dict(entry.get("why", {})),

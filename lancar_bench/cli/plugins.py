@@ -106,7 +106,9 @@ def scenarios_show(name: Annotated[str, typer.Argument(help="Pack name, e.g. lan
             for p in PROPERTY_NAMES
         ]
         table.add_row(
-            escape(f"{case.id} ({case.level})\n{case.name}"), escape(case.description), "\n".join(lines)
+            escape(f"{case.id} ({case.context_level})\n{case.name}"),
+            escape(case.description),
+            "\n".join(lines),
         )
     console.print(table)
     borrowed = f" (those of {pack.training_from})" if pack.training_from else ""

@@ -55,8 +55,8 @@ class ContextEncoder(ABC):
     def encode(self, terrain: ScenarioTerrain, phase: Phase) -> np.ndarray:
         """The context vector (float32, shape ``(dim,)``) for an episode on ``terrain``."""
 
-    def describe(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
-        """The context levels the agent saw, for results tables (None where it saw none)."""
+    def told_levels(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
+        """The property levels the policy was told, for results tables (None where it was told none)."""
         return {}
 
 

@@ -92,7 +92,7 @@ class EmbeddingEncoder(ContextEncoder):
         """The one-hot of the translated levels (zero blocks where the sentence is silent)."""
         return self.translation(terrain).embedding
 
-    def describe(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
+    def told_levels(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
         """The translated levels."""
         return dict(self.translation(terrain).levels)
 
@@ -119,6 +119,6 @@ class OracleEncoder(ContextEncoder):
         """One-hot of the true levels of the properties the sentence speaks of."""
         return encode_levels(terrain.expected_levels)
 
-    def describe(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
+    def told_levels(self, terrain: ScenarioTerrain, phase: Phase) -> dict[str, str | None]:
         """The true levels of the properties the sentence speaks of (None elsewhere)."""
         return dict(terrain.expected_levels)

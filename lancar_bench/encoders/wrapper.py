@@ -102,7 +102,10 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         options["terrain"] = episode.terrain
         obs, info = self.env.reset(seed=seed, options=options)
         self._context = np.asarray(self.encoder.encode(episode, self.phase), dtype=np.float32)
-        self._context_info = {"terrain_id": episode.id, "context": self.encoder.describe(episode, self.phase)}
+        self._context_info = {
+            "terrain_id": episode.id,
+            "context": self.encoder.told_levels(episode, self.phase),
+        }
         return self._augment(obs), self._info(info)
 
     def _next_terrain(self) -> ScenarioTerrain:

@@ -67,8 +67,8 @@ def test_oracle_is_the_true_levels_of_what_the_sentence_speaks_of(pack):
     for case in pack.cases:
         np.testing.assert_array_equal(encoder.encode(case, "eval"), encode_levels(case.expected_levels))
     # A-E speak of three properties; the scenes F-J of all five.
-    assert sum(level is not None for level in encoder.describe(pack.case("B"), "eval").values()) == 3
-    assert encoder.describe(pack.case("H"), "eval") == pack.case("H").true_levels
+    assert sum(level is not None for level in encoder.told_levels(pack.case("B"), "eval").values()) == 3
+    assert encoder.told_levels(pack.case("H"), "eval") == pack.case("H").true_levels
 
 
 def test_oracle_and_embedding_see_the_same_in_training(pack):

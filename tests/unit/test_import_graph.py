@@ -42,6 +42,6 @@ def test_module_level_imports_have_no_circle():
 
 def test_every_module_imports_in_a_fresh_interpreter_in_dependency_order():
     order = [m for m in TopologicalSorter(module_level_imports()).static_order() if m not in OPTIONAL]
-    code = "import importlib\nfor name in %r:\n    importlib.import_module(name)\n" % order
+    code = f"import importlib\nfor name in {order!r}:\n    importlib.import_module(name)\n"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr

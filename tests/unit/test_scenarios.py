@@ -32,7 +32,7 @@ def paper_table():
 def test_paper_pack_has_the_papers_exact_sentences_and_context_levels():
     pack = load_scenario("lancar-paper")
     assert {case.id: case.description for case in pack.cases} == PAPER_SENTENCES
-    assert [c.level for c in pack.cases] == ["low"] * 5 + ["high"] * 5
+    assert [c.context_level for c in pack.cases] == ["low"] * 5 + ["high"] * 5
     for case in pack.cases:
         assert set(case.why) == set(PROPERTY_NAMES), case.id  # every ground-truth value is justified
 
@@ -52,7 +52,7 @@ def test_low_level_cases_inform_only_what_they_say():
     assert pack.case("A").informs == ("restitution", "lateral_friction", "damping")
     assert pack.case("E").expected_levels["stiffness"] == "low"
     assert pack.case("E").expected_levels["damping"] is None
-    assert all(c.informs == PROPERTY_NAMES for c in pack.cases if c.level == "high")
+    assert all(c.informs == PROPERTY_NAMES for c in pack.cases if c.context_level == "high")
 
 
 def test_unknown_case_names_the_valid_ones():
@@ -142,7 +142,7 @@ def test_the_paper_packs_training_terrains_cover_every_level_and_speak_of_three_
     for prop in PROPERTY_NAMES:
         assert {t.true_levels[prop] for t in pack.training} == set(LEVELS), prop
     assert pack.training_spoken == (3, 4, 5)
-    assert {len(c.informs) for c in pack.cases if c.level == "low"} == {3}
+    assert {len(c.informs) for c in pack.cases if c.context_level == "low"} == {3}
 
 
 def test_a_spoken_variant_names_only_its_properties_truthfully():
@@ -175,3 +175,13 @@ def test_a_bad_spoken_setting_names_the_field_and_the_valid_counts(spoken):
         ScenarioError, match="training.spoken must be a non-empty list of property counts from 1 to 5"
     ):
         parse_pack(data, source="p.toml")
+
+
+def test_a_case_says_its_context_level_under_that_name_or_its_former_one():
+    table = paper_table()
+    for case in table["cases"]:
+        case["context_level"] = case.pop("level")
+    assert parse_pack(table, source="p").case("G").context_level == "high"
+    table["cases"][6]["level"] = "high"
+    with pytest.raises(ScenarioError, match="case 'G': give 'context_level' or its former name 'level'"):
+        parse_pack(table, source="p")

@@ -61,7 +61,7 @@ def test_accuracy_on_the_papers_low_level_cases_stays_at_its_measured_level(mini
     """docs/translators.md: 13 of 15 spoken properties of cases A-E exact, 100% abstention."""
     pack = load_scenario("lancar-paper")
     exact = spoken = abstained = silent = 0
-    for case in (c for c in pack.cases if c.level == "low"):
+    for case in (c for c in pack.cases if c.context_level == "low"):
         got = minilm.translate(case.description).levels
         for prop, want in case.expected_levels.items():
             if want is None:
