@@ -46,6 +46,7 @@ def translate(translator: str, sentences: Iterable[str]) -> list[dict[str, Any]]
             "levels": dict(translation.levels),
             "rationale": dict(translation.rationale),
             "notice": translation.notice,
+            "notes": list(translation.notes),
         }
         for sentence, translation in zip(sentences, translations, strict=True)
     ]

@@ -11,6 +11,7 @@ from rich.table import Table
 
 from lancar_bench.cli.console import app, console, parse_assignments, reports_errors
 from lancar_bench.errors import LancarError
+from lancar_bench.language.translation import Translation
 
 
 def translator_options(
@@ -25,6 +26,29 @@ def translator_options(
     return options
 
 
+def explanation(sentence: str, result: Translation) -> list[str]:
+    """Plain lines: each property's level, the words that gave it and why, then the reader's notes."""
+    import re
+
+    lines = [f"sentence: {sentence}"]
+    width = max(map(len, result.levels))
+    for prop, level in result.levels.items():
+        why = result.rationale.get(prop, "")
+        words = re.findall(r"'([^']+)'", why)
+        if level is None:
+            lines.append(f"  {prop:<{width}}  unknown    (no word of the sentence speaks of it)")
+            continue
+        lines.append(
+            f"  {prop:<{width}}  {level:<9}  from {', '.join(map(repr, words)) or '(no quoted words)'}"
+        )
+        lines.append(f"  {'':<{width}}  {'':<9}  why: {why}")
+    for note in result.notes:
+        lines.append(f"  note: {note}")
+    if result.notice:
+        lines.append(f"  notice: {result.notice}")
+    return lines
+
+
 @app.command()
 @reports_errors
 def translate(
@@ -33,6 +57,10 @@ def translate(
     ],
     translator: Annotated[str, typer.Option("--translator", "-t", help="Translator plugin.")] = "lexicon",
     as_json: Annotated[bool, typer.Option("--json", help="One JSON object per sentence.")] = False,
+    explain: Annotated[
+        bool,
+        typer.Option("--explain", help="Which words gave each level, and what was corrected or set aside."),
+    ] = False,
     base_url: Annotated[
         str | None, typer.Option("--base-url", help="llm: OpenAI-compatible endpoint (else OPENAI_BASE_URL).")
     ] = None,
@@ -65,8 +93,13 @@ def translate(
                 "embedding": [float(x) for x in result.embedding],
                 "rationale": result.rationale,
                 "notice": result.notice,
+                "notes": list(result.notes),
             }
             sys.stdout.write(json.dumps(record) + "\n")
+            continue
+        if explain:
+            for line in explanation(sentence, result):
+                console.print(line, markup=False, highlight=False, soft_wrap=True)
             continue
         table = Table(title=escape(sentence), title_justify="left", show_lines=False)
         table.add_column("property")

@@ -26,6 +26,8 @@ class Translation:
     levels: Levels
     rationale: dict[str, str] = field(default_factory=dict)
     notice: str | None = None
+    notes: tuple[str, ...] = ()
+    """What the translator corrected or set aside while reading ("'stifness' read as 'stiffness'")."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "levels", normalise_levels(self.levels))

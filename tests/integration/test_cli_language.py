@@ -109,3 +109,18 @@ def test_scenarios_lists_and_shows_the_paper_pack(cli):
         assert f"{case} (" in shown.stdout
     missing = cli("scenarios", "show", "lancar-papr")
     assert missing.returncode == 2 and 'Did you mean "lancar-paper"' in missing.stderr
+
+
+def test_translate_explain_names_the_words_of_each_level_and_what_was_corrected_or_set_aside(cli):
+    sentence = "The robot's legs are stiff, but the floor is not slipery at all."
+    result = cli("translate", "--explain", sentence)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert lines[0] == f"sentence: {sentence}"
+    friction = next(line for line in lines if line.strip().startswith("lateral_friction"))
+    assert "high" in friction and "'not slippery'" in friction
+    assert any(line.strip().startswith("restitution") and "unknown" in line for line in lines)
+    assert "note: 'slipery' read as 'slippery' (a typo?)" in result.stdout
+    assert "about the legs, not the ground; set aside" in result.stdout
+    record = json.loads(cli("translate", "--json", sentence).stdout)
+    assert record["notes"] and record["levels"]["stiffness"] is None

@@ -73,7 +73,7 @@ def test_the_driver_translates_each_sentence_once_and_a_resume_reads_the_file(tr
     lexicon = LexiconTranslator()
     for entry in record["translations"]:
         assert entry["levels"] == dict(lexicon.translate(entry["sentence"]).levels)
-        assert set(entry) == {"sentence", "levels", "rationale", "notice"}
+        assert set(entry) == {"sentence", "levels", "rationale", "notice", "notes"}
     calls().clear()
     assert prepare_translations(config, store) == table
     assert calls() == []  # resumed: read, not translated again
