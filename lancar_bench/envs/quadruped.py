@@ -16,7 +16,9 @@ from gymnasium import spaces
 from lancar_bench.envs.bullet import BulletWorld, pybullet
 from lancar_bench.envs.gait import TrotGait
 from lancar_bench.envs.kinematics import LegIK, inverse_kinematics
+from lancar_bench.envs.patches import PatchBodies
 from lancar_bench.envs.robot_spec import NUM_LEGS, RobotSpec, load_robot_spec
+from lancar_bench.ground import Ground
 from lancar_bench.terrain import Terrain, contact_dynamics
 
 CONTROL_DT = 0.01  # s: the policy and the gait run at 100 Hz
@@ -81,7 +83,12 @@ class QuadrupedEnv(gym.Env):
     ## Terrain
     ``reset(options={"terrain": {...}})`` with any subset of the five properties of
     :data:`lancar_bench.terrain.PROPERTY_SPACE`; missing ones take their nominal value.
-    Unknown keys or out-of-range values raise ``ValueError``.
+    Unknown keys or out-of-range values raise ``ValueError``. Ground that changes along the way
+    is a list of patches, ``[{"from": 0, ...properties}, {"from": 1.5, ..., "roughness": 2}]``
+    (:mod:`lancar_bench.ground`): each patch is its own static body with its own contact dynamics,
+    optionally rough (a seeded height field, amplitude in cm). Unsorted, overlapping or
+    out-of-range patches raise ``ValueError`` naming the patch. ``info["patch"]`` is the index of
+    the patch under the base and ``info["terrain"]`` its values.
 
     ## Arguments
     ======================= ======== ==========================================================
@@ -170,6 +177,8 @@ class QuadrupedEnv(gym.Env):
         self._ik = LegIK(self._lateral_offsets, spec.thigh_length, spec.calf_length)
         self._client: BulletWorld | None = None
         self.terrain = self.default_terrain
+        self.ground = Ground.flat(self.default_terrain)
+        self._patch_bodies: PatchBodies | None = None
 
     # ------------------------------------------------------------------ simulation set-up
     def _build_world(self) -> None:
@@ -217,6 +226,8 @@ class QuadrupedEnv(gym.Env):
         self._kd = [spec.velocity_gain] * len(self._joints)
         self._initial_state = client.saveState()
         self._client = client
+        self._ground_bodies = (self._ground,)
+        self._patch_bodies = PatchBodies(client)
 
     def _leg_angles(self, feet: np.ndarray) -> np.ndarray:
         """Joint angles (4, 3) putting each foot at ``feet`` (relative to its abduction joint)."""
@@ -252,16 +263,26 @@ class QuadrupedEnv(gym.Env):
         options = options or {}
         terrain = options.get("terrain")
         if isinstance(terrain, Terrain):
-            self.terrain = terrain
+            self.ground = Ground.flat(terrain)
         elif terrain is not None:
-            self.terrain = Terrain.from_mapping(terrain)
+            self.ground = Ground.of(terrain)
         else:
-            self.terrain = self.default_terrain
+            self.ground = Ground.flat(self.default_terrain)
+        self.terrain = self.ground.patches[0].terrain
         if self._client is None:
             self._build_world()
         client = self._client
+        self._patch_bodies.clear()  # bodies of the last episode's patches, before the restore
         client.restoreState(self._initial_state)
-        client.changeDynamics(self._ground, -1, **contact_dynamics(self.terrain).as_kwargs())
+        if self.ground.is_flat_single:  # the paper's ground: the plane, exactly as always
+            client.changeDynamics(self._ground, -1, **contact_dynamics(self.terrain).as_kwargs())
+            self._ground_bodies = (self._ground,)
+        else:
+            lift = self._patch_bodies.build(self.ground, self.np_random, self._ground)
+            self._ground_bodies = self._patch_bodies.bodies
+            if lift > 0:  # rough ground under the start: set the robot down above its bumps
+                pos, orn = client.getBasePositionAndOrientation(self._robot)
+                client.resetBasePositionAndOrientation(self._robot, (pos[0], pos[1], pos[2] + lift), orn)
         standing = self._stand_angles()
         if self.reset_noise_scale > 0:
             noise = self.np_random.uniform(-self.reset_noise_scale, self.reset_noise_scale, standing.shape)
@@ -275,7 +296,9 @@ class QuadrupedEnv(gym.Env):
         self._steps = 0
         self._filtered_action = [0.0] * ACTION_DIM
         self._gait_frame = self.gait.frame(0.0)
-        self._terrain_values = self.terrain.as_dict()
+        self._patch_values = [patch.terrain.as_dict() for patch in self.ground.patches]
+        self._patch_starts = [patch.start for patch in self.ground.patches]
+        self._terrain_values = self._patch_values[0]
         pos, _ = client.getBasePositionAndOrientation(self._robot)
         self._origin = self._last_pos = pos
         self._last_velocity, _ = client.getBaseVelocity(self._robot)
@@ -358,7 +381,11 @@ class QuadrupedEnv(gym.Env):
         self._last_velocity = lin
         body_rates = (world_to_body @ np.array(ang)).tolist()
         contacts = [0.0] * NUM_LEGS
-        for point in client.getContactPoints(bodyA=self._robot, bodyB=self._ground):
+        if len(self._ground_bodies) == 1:
+            points = client.getContactPoints(bodyA=self._robot, bodyB=self._ground_bodies[0])
+        else:
+            points = [p for p in client.getContactPoints(bodyA=self._robot) if p[2] in self._ground_bodies]
+        for point in points:
             leg = self._foot_index.get(point[3])
             if leg is not None:
                 contacts[leg] = 1.0
@@ -381,11 +408,17 @@ class QuadrupedEnv(gym.Env):
 
     def _info(self, pos: Any, fell: bool, weighted: list[float]) -> dict[str, Any]:
         """The step's info; ``weighted``: the weighted reward terms in REWARD_TERMS order."""
+        patch = 0
+        if len(self._patch_starts) > 1:
+            while patch + 1 < len(self._patch_starts) and pos[0] >= self._patch_starts[patch + 1]:
+                patch += 1
         info: dict[str, Any] = {
             "distance": pos[0] - self._origin[0],
             "drift": abs(pos[1] - self._origin[1]),
             "fell": fell,
-            "terrain": dict(self._terrain_values),
+            "terrain": dict(self._patch_values[patch]),
+            "patch": patch,
+            "x": pos[0],
         }
         info.update(zip(_REWARD_KEYS, weighted, strict=True))
         return info
