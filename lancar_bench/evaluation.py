@@ -27,6 +27,11 @@ class EpisodeResult:
     steps: int
     fell: bool
     context: Mapping[str, str | None]
+    """What the policy was told at the episode's start."""
+    segment_distances: tuple[float, ...] = ()
+    """Metres walked on each stretch of ground (one entry when the ground does not change)."""
+    fell_segment: int | None = None
+    """The stretch the robot fell on, or None."""
 
 
 def run_episode(
@@ -34,6 +39,7 @@ def run_episode(
 ) -> EpisodeResult:
     """Episode number ``episode``: ``act`` on ``terrain_id`` from reset ``seed``."""
     obs, info = env.reset(seed=seed, options={"terrain_id": terrain_id})
+    told, start_x = dict(info["context"]), float(info["x"])
     total, steps = 0.0, 0
     while True:
         obs, reward, terminated, truncated, info = env.step(act(obs))
@@ -41,6 +47,7 @@ def run_episode(
         steps += 1
         if terminated or truncated:
             break
+    starts = [patch.start for patch in env.unwrapped.ground.patches]
     return EpisodeResult(
         terrain_id=terrain_id,
         episode=episode,
@@ -49,7 +56,18 @@ def run_episode(
         distance=float(info["distance"]),
         steps=steps,
         fell=bool(info["fell"]),
-        context=dict(info["context"]),
+        context=told,
+        segment_distances=segment_distances(starts, start_x, float(info["x"])),
+        fell_segment=int(info["segment"]) if info["fell"] else None,
+    )
+
+
+def segment_distances(starts: Sequence[float], start_x: float, end_x: float) -> tuple[float, ...]:
+    """Metres walked forward on each stretch ``[starts[k], starts[k + 1])`` between two positions."""
+    lows = [float("-inf"), *starts[1:]]  # the first stretch also holds what lies behind the start
+    highs = [*starts[1:], float("inf")]
+    return tuple(
+        max(0.0, min(end_x, high) - max(start_x, low)) for low, high in zip(lows, highs, strict=True)
     )
 
 

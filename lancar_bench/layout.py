@@ -47,6 +47,11 @@ class EpisodeRow:
     translator: str
     levels: Mapping[str, str | None]
     config_hash: str
+    segment_distance: str = ""
+    """Metres walked on each stretch of ground, as a JSON list ("[1.5, 0.62]"; one entry when the
+    ground does not change)."""
+    fell_segment: int | str = ""
+    """The stretch the robot fell on (0 for the first), or "" when it did not fall."""
 
     def as_row(self) -> dict[str, Any]:
         """The row, its keys in :data:`EPISODE_COLUMNS` order ("" for a level the policy was not told)."""

@@ -10,6 +10,7 @@ import numpy as np
 
 from lancar_bench.atomic import atomic_path
 from lancar_bench.errors import LancarError
+from lancar_bench.ground import Ground
 from lancar_bench.terrain import PROPERTY_NAMES, Terrain
 
 Policy = Callable[[np.ndarray], np.ndarray]
@@ -26,6 +27,9 @@ class RolloutSummary:
     fell: bool
     frames: int
     terrain: dict[str, float]
+    """The first patch's values (the only one for a flat, single ground)."""
+    patches: tuple[dict[str, float], ...] = ()
+    """Every patch of the ground (``from``, the five values, ``roughness``)."""
 
 
 def parse_terrain_assignments(assignments: Sequence[str]) -> Terrain:
@@ -47,7 +51,7 @@ def parse_terrain_assignments(assignments: Sequence[str]) -> Terrain:
 
 
 def rollout(
-    terrain: Terrain | Mapping[str, float] | None = None,
+    terrain: Terrain | Mapping[str, float] | Ground | Sequence[Mapping[str, float]] | None = None,
     steps: int = 500,
     seed: int = 0,
     policy: Policy | None = None,
@@ -57,7 +61,8 @@ def rollout(
 ) -> tuple[RolloutSummary, list[np.ndarray]]:
     """Run one episode of at most ``steps`` steps; the zero action when ``policy`` is None.
 
-    Returns the summary and, when ``frame_every`` > 0, an RGB frame every that many steps.
+    Returns the summary and, when ``frame_every`` > 0, an RGB frame every that many steps. A
+    ground of patches is rendered with each patch coloured by its terrain.
     """
     from lancar_bench.envs.quadruped import QuadrupedEnv  # PyBullet only when rolling out
 
@@ -66,8 +71,8 @@ def rollout(
     env = QuadrupedEnv(robot=robot, render_mode="rgb_array" if frame_every else None, render_size=render_size)
     frames: list[np.ndarray] = []
     try:
-        terrain = terrain if isinstance(terrain, Terrain) else Terrain.from_mapping(terrain)
-        obs, info = env.reset(seed=seed, options={"terrain": terrain})
+        ground = Ground.of(terrain)
+        obs, info = env.reset(seed=seed, options={"terrain": ground})
         if frame_every:
             frames.append(env.render())
         total, done = 0.0, 0
@@ -89,7 +94,8 @@ def rollout(
         drift=info["drift"],
         fell=info["fell"],
         frames=len(frames),
-        terrain=terrain.as_dict(),
+        terrain=ground.patches[0].terrain.as_dict(),
+        patches=tuple(ground.as_list()),
     )
     return summary, frames
 

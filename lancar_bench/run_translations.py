@@ -29,10 +29,13 @@ def uses_translator(method: str) -> bool:
 
 
 def run_sentences(config: RunConfig) -> list[str]:
-    """Every sentence the run's policies can be told: training sentences first, then the cases'."""
+    """Every sentence the run's policies can be told: training sentences first, then the cases'.
+
+    A case whose ground changes contributes the sentence of each of its segments.
+    """
     pack = load_scenario(config.scenario)
     sentences = [entry.description for entry in training_variants(pack)]
-    sentences += [pack.case(case).description for case in config.cases]
+    sentences += [view.description for case in config.cases for view in pack.case(case).views()]
     return list(dict.fromkeys(sentences))
 
 

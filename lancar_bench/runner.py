@@ -12,6 +12,7 @@ workers. A task whose worker dies is retried up to ``retries`` times; a task tha
 
 from __future__ import annotations
 
+import json
 import tempfile
 import time
 from collections.abc import Callable
@@ -76,8 +77,6 @@ def train_task(
     ``tensorboard``: a folder (on the worker's machine) for TensorBoard logs, a run per agent.
     ``translations``: the run's, so that the worker translates nothing.
     """
-    import json
-
     with tempfile.TemporaryDirectory(prefix="lancar-bench-agent-") as scratch:
         logs = Path(tensorboard) if tensorboard else None
         training = training_config_for(config, cell, translations)
@@ -149,6 +148,8 @@ def evaluate_cell(
             translator=translator,
             levels=result.context,
             config_hash=config.config_hash,
+            segment_distance=json.dumps([round(d, 4) for d in result.segment_distances]),
+            fell_segment="" if result.fell_segment is None else result.fell_segment,
         ).as_row()
         for result in results
     ]

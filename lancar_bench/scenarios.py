@@ -40,6 +40,7 @@ from typing import Any
 
 from lancar_bench.context import Levels, terrain_levels
 from lancar_bench.errors import LancarError
+from lancar_bench.ground import MAX_START, Ground, Patch
 from lancar_bench.terrain import PROPERTY_NAMES, Terrain
 
 CONTEXT_LEVELS = ("low", "high")
@@ -64,6 +65,18 @@ class ScenarioError(LancarError, ValueError):
 
 
 @dataclass(frozen=True)
+class Segment:
+    """One stretch of a case whose ground changes: where it begins, what is said of it, its ground."""
+
+    start: float
+    description: str
+    terrain: Terrain
+    informs: tuple[str, ...] = PROPERTY_NAMES
+    why: Mapping[str, str] = field(default_factory=dict)
+    roughness: float = 0.0
+
+
+@dataclass(frozen=True)
 class ScenarioTerrain:
     """One ground the robot walks on: its physics and the sentence a person says about it.
 
@@ -79,6 +92,37 @@ class ScenarioTerrain:
     name: str = ""
     informs: tuple[str, ...] = PROPERTY_NAMES
     why: Mapping[str, str] = field(default_factory=dict)
+    segments: tuple[Segment, ...] = ()
+    """For ground that changes along the way: its stretches, each with its own sentence (the
+    first one's terrain is :attr:`terrain`); empty for one ground per episode."""
+
+    @property
+    def ground(self) -> Ground:
+        """The ground the robot walks: one flat patch, or a patch per segment."""
+        if not self.segments:
+            return Ground.flat(self.terrain)
+        return Ground(tuple(Patch(s.start, s.terrain, s.roughness) for s in self.segments))
+
+    def views(self) -> tuple[ScenarioTerrain, ...]:
+        """Each segment as a terrain of its own (its sentence, ground truth and ``informs``).
+
+        In order; the terrain itself when it has no segments. Encoders read these one at a time.
+        """
+        if not self.segments:
+            return (self,)
+        return tuple(
+            ScenarioTerrain(
+                id=f"{self.id}.{number}",
+                terrain=segment.terrain,
+                description=segment.description,
+                index=self.index,
+                context_level=self.context_level,
+                name=self.name,
+                informs=segment.informs,
+                why=dict(segment.why),
+            )
+            for number, segment in enumerate(self.segments)
+        )
 
     @property
     def true_levels(self) -> Levels:
@@ -107,6 +151,11 @@ class ScenarioPack:
     training_spoken: tuple[int, ...] | None = None
     """How many properties each training episode's sentence names (``[training] spoken``), one
     count drawn per episode; None: every episode uses the terrain's own (five-property) sentence."""
+    training_transitions: float = 0.0
+    """The share of training episodes whose ground changes (``[training] transitions``): a second
+    training terrain, with its own sentence, from a boundary drawn in :attr:`training_boundary`."""
+    training_boundary: tuple[float, float] = (0.5, 2.0)
+    """Where (m along x) a training episode's ground changes (``[training] boundary``)."""
 
     def case(self, case_id: str) -> ScenarioTerrain:
         """The evaluation case ``case_id``; an unknown id names the valid ones."""
@@ -147,6 +196,7 @@ def parse_pack(data: Mapping[str, Any], source: str = "<data>") -> ScenarioPack:
             seen.add(entry.id)
     seed = training_table.get("seed")
     spoken = check_spoken(training_table.get("spoken"), f"{source}: training.spoken")
+    transitions, boundary = _transitions(training_table, source)
     return ScenarioPack(
         name=str(name),
         description=str(data.get("description", "")),
@@ -156,7 +206,28 @@ def parse_pack(data: Mapping[str, Any], source: str = "<data>") -> ScenarioPack:
         source=source,
         training_from=training_from,
         training_spoken=spoken,
+        training_transitions=transitions,
+        training_boundary=boundary,
     )
+
+
+def _transitions(training: Mapping[str, Any], source: str) -> tuple[float, tuple[float, float]]:
+    """``[training] transitions`` (a share in [0, 1]) and ``boundary`` ([low, high] metres)."""
+    share = training.get("transitions", 0.0)
+    if isinstance(share, bool) or not isinstance(share, (int, float)) or not 0.0 <= share <= 1.0:
+        raise ScenarioError(f"{source}: training.transitions must be a share in [0, 1], got {share!r}")
+    boundary = training.get("boundary", [0.5, 2.0])
+    if (
+        not isinstance(boundary, list)
+        or len(boundary) != 2
+        or not all(isinstance(b, (int, float)) and not isinstance(b, bool) for b in boundary)
+        or not 0.0 < boundary[0] <= boundary[1] <= MAX_START
+    ):
+        raise ScenarioError(
+            f"{source}: training.boundary must be [low, high] metres with 0 < low <= high <= {MAX_START:g}, "
+            f"got {boundary!r}"
+        )
+    return float(share), (float(boundary[0]), float(boundary[1]))
 
 
 def _required(table: Mapping[str, Any], key: str, source: str, where: str) -> Any:
@@ -178,19 +249,17 @@ def _terrain_entry(
     entry_id = str(_required(entry, "id", source, where))
     where = f"{'case' if index is None else 'training terrain'} {entry_id!r}"
     text_key = "text" if index is None else "description"
-    text = str(_required(entry, text_key, source, where)).strip()
+    segments = _segments(entry, source, where) if index is None and "segments" in entry else ()
+    if segments and text_key not in entry:
+        text = " ".join(segment.description for segment in segments)
+    else:
+        text = str(_required(entry, text_key, source, where)).strip()
     if not text:
         raise ScenarioError(f"{source}: {where}: field {text_key!r} is empty")
-    values = _required(entry, "terrain", source, where)
-    if not isinstance(values, Mapping):
-        raise ScenarioError(f"{source}: {where}: field 'terrain' must be a table of the five properties")
-    missing = [p for p in PROPERTY_NAMES if p not in values]
-    if missing:
-        raise ScenarioError(f"{source}: {where}: field 'terrain' is missing {', '.join(missing)}")
-    try:
-        terrain = Terrain.from_mapping(values)
-    except LancarError as error:
-        raise ScenarioError(f"{source}: {where}: field 'terrain': {error}") from None
+    if segments and "terrain" not in entry:
+        terrain = segments[0].terrain
+    else:
+        terrain = _terrain_of(_required(entry, "terrain", source, where), source, where)
     if "context_level" in entry and "level" in entry:
         raise ScenarioError(f"{source}: {where}: give 'context_level' or its former name 'level', not both")
     key = "level" if "level" in entry else "context_level"  # "level": the field's former name
@@ -216,7 +285,51 @@ def _terrain_entry(
         name=str(entry.get("name", "")),
         informs=informs,
         why=dict(entry.get("why", {})),
+        segments=segments,
     )
+
+
+def _terrain_of(values: Any, source: str, where: str) -> Terrain:
+    """A ``terrain`` table: all five properties, each in range."""
+    if not isinstance(values, Mapping):
+        raise ScenarioError(f"{source}: {where}: field 'terrain' must be a table of the five properties")
+    missing = [p for p in PROPERTY_NAMES if p not in values]
+    if missing:
+        raise ScenarioError(f"{source}: {where}: field 'terrain' is missing {', '.join(missing)}")
+    try:
+        return Terrain.from_mapping(values)
+    except LancarError as error:
+        raise ScenarioError(f"{source}: {where}: field 'terrain': {error}") from None
+
+
+def _segments(entry: Mapping[str, Any], source: str, where: str) -> tuple[Segment, ...]:
+    """A case's ``[[cases.segments]]``: from, text, terrain, informs, why, roughness."""
+    segments = []
+    for number, item in enumerate(_list(entry["segments"], source, f"{where}: segments")):
+        at = f"{where}: segment #{number}"
+        text = str(_required(item, "text", source, at)).strip()
+        if not text:
+            raise ScenarioError(f"{source}: {at}: field 'text' is empty")
+        informs = tuple(item.get("informs", PROPERTY_NAMES))
+        unknown = [p for p in informs if p not in PROPERTY_NAMES]
+        if unknown:
+            raise ScenarioError(
+                f"{source}: {at}: field 'informs' names unknown {', '.join(map(repr, unknown))}"
+            )
+        segment = Segment(
+            start=float(item.get("from", 0.0)),
+            description=text,
+            terrain=_terrain_of(_required(item, "terrain", source, at), source, at),
+            informs=informs,
+            why=dict(item.get("why", {})),
+            roughness=float(item.get("roughness", 0.0)),
+        )
+        segments.append(segment)
+    try:
+        Ground.of([{"from": s.start, **s.terrain.as_dict(), "roughness": s.roughness} for s in segments])
+    except LancarError as error:
+        raise ScenarioError(f"{source}: {where}: segments: {error}") from None
+    return tuple(segments)
 
 
 def packaged_pack(package: str, filename: str) -> ScenarioPack:

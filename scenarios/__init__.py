@@ -12,3 +12,8 @@ from lancar_bench.scenarios import ScenarioPack, packaged_pack
 def lancar_paper() -> ScenarioPack:
     """The LANCAR paper's pack: 8 training terrains and the evaluation cases A-J."""
     return packaged_pack(__name__, "lancar-paper.toml")
+
+
+def lancar_transitions() -> ScenarioPack:
+    """Ground that changes under the robot: 7 walks over two stretches, a sentence for each."""
+    return packaged_pack(__name__, "lancar-transitions.toml")

@@ -92,22 +92,36 @@ def rollout(
     frame_every: Annotated[
         int, typer.Option("--frame-every", min=1, help="Render one frame every N steps.")
     ] = 4,
+    case: Annotated[
+        str | None,
+        typer.Option(
+            "--case", help="Walk a pack's case, PACK:ID (e.g. lancar-transitions:A), patch by patch."
+        ),
+    ] = None,
 ) -> None:
-    """Walk the robot open-loop on a terrain and render it to a GIF (headless TinyRenderer)."""
+    """Walk the robot open-loop on a terrain and render it to a GIF (headless TinyRenderer).
+
+    With --case, the ground is the case's (a patch per segment, each coloured by its terrain).
+    """
     from lancar_bench.envs.quadruped import CONTROL_DT
     from lancar_bench.envs.robot_spec import load_robot_spec
     from lancar_bench.rollout import check_gif_path, parse_terrain_assignments, write_gif
     from lancar_bench.rollout import rollout as run_rollout
 
     check_gif_path(out, "--out")
-    chosen = parse_terrain_assignments(terrain or [])
+    chosen = case_ground(case, terrain) if case is not None else parse_terrain_assignments(terrain or [])
     load_robot_spec(robot)  # fail on a bad robot name before any simulation
     with console.status(f"walking {steps} steps on {robot} ..."):
         summary, frames = run_rollout(chosen, steps=steps, seed=seed, frame_every=frame_every, robot=robot)
         write_gif(frames, out, fps=1.0 / (CONTROL_DT * frame_every))
     table = Table(title=f"rollout -> {out}", show_header=False)
-    for key, value in summary.terrain.items():
-        table.add_row(key, f"{value:g}")
+    if len(summary.patches) > 1:
+        for patch in summary.patches:
+            values = ", ".join(f"{k} {v:g}" for k, v in patch.items() if k != "from")
+            table.add_row(f"from {patch['from']:g} m", values)
+    else:
+        for key, value in summary.terrain.items():
+            table.add_row(key, f"{value:g}")
     table.add_row("steps", str(summary.steps))
     table.add_row("return", f"{summary.episode_return:.1f}")
     table.add_row("distance (m)", f"{summary.distance:.3f}")
@@ -115,3 +129,15 @@ def rollout(
     table.add_row("fell", str(summary.fell))
     table.add_row("frames", str(summary.frames))
     console.print(table)
+
+
+def case_ground(case: str, terrain: list[str] | None) -> Any:
+    """The ground of ``PACK:ID``; an unknown pack or case names the valid ones."""
+    from lancar_bench.registry import load_scenario
+
+    if terrain:
+        raise LancarError("give --case or --terrain values, not both")
+    pack, sep, case_id = case.partition(":")
+    if not sep or not pack or not case_id:
+        raise LancarError(f"--case {case!r} must be PACK:ID, e.g. lancar-transitions:A")
+    return load_scenario(pack).case(case_id).ground

@@ -11,6 +11,7 @@ from gymnasium import spaces
 
 from lancar_bench.encoders.base import PHASES, ContextEncoder, Phase
 from lancar_bench.errors import LancarError
+from lancar_bench.ground import Ground, Patch
 from lancar_bench.language.training_sentences import spoken_variant
 from lancar_bench.registry import load_encoder
 from lancar_bench.scenarios import ScenarioPack, ScenarioTerrain, check_spoken
@@ -37,6 +38,16 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
     per episode, then a random subset of that size, described by the template describer; None
     keeps each terrain's own sentence. This is how training sentences leave properties unspoken
     the way evaluation sentences do (:func:`lancar_bench.language.training_sentences.spoken_variant`).
+
+    **Ground that changes.** A terrain with segments (a case of ``lancar-transitions``) is walked as
+    a ground of patches, and the context follows the robot: when the base crosses into the next
+    segment, that segment's sentence, encoded, replaces the last one, from that step on, as a
+    person walking beside the robot would announce it ("now it is ice"). ``info["segment"]`` is the
+    active segment and ``info["context"]`` what the policy was told about it. With
+    ``transitions`` (training only; ``[training] transitions`` of the pack), that share of episodes
+    gets a second training terrain, with its own sentence, from a boundary drawn uniformly in
+    ``boundary``, so that policies see the context change while training. (Then the +δ and −δ
+    candidates of an ARS direction still share their first terrain, not the change.)
     """
 
     def __init__(
@@ -47,10 +58,21 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         phase: Phase,
         selector: str = "random",
         spoken: Sequence[int] | None = None,
+        transitions: float = 0.0,
+        boundary: tuple[float, float] = (0.5, 2.0),
     ) -> None:
         gym.utils.RecordConstructorArgs.__init__(
-            self, encoder=encoder, terrains=terrains, phase=phase, selector=selector, spoken=spoken
+            self,
+            encoder=encoder,
+            terrains=terrains,
+            phase=phase,
+            selector=selector,
+            spoken=spoken,
+            transitions=transitions,
+            boundary=boundary,
         )
+        self.transitions = float(transitions) if phase == "train" else 0.0
+        self.boundary = (float(boundary[0]), float(boundary[1]))
         if selector not in SELECTORS:
             raise LancarError(
                 f"unknown terrain selector {selector!r}; valid selectors are {', '.join(SELECTORS)}"
@@ -77,6 +99,8 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self._context = np.zeros(encoder.dim, np.float32)
         self._context_info: dict[str, Any] = {}
+        self._walk: tuple[tuple[ScenarioTerrain, ...], Ground] = ((), Ground.flat(self.terrains[0].terrain))
+        self._segment = 0
         # Own generator for the terrain draw, so choosing a terrain never costs an extra reset.
         self._terrain_rng = np.random.default_rng()
         self._order = np.arange(len(self.terrains))
@@ -98,15 +122,39 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
             episode = self._episode  # the last reset's episode was never walked: walk it now
         else:
             episode = self._spoken_variant(self._next_terrain())
+        if episode is not self._episode or self._stepped:
+            self._walk = self._changing(episode)
         self._episode, self._stepped = episode, False
-        options["terrain"] = episode.terrain
+        views, ground = self._walk
+        options["terrain"] = ground if len(views) > 1 else episode.terrain
         obs, info = self.env.reset(seed=seed, options=options)
-        self._context = np.asarray(self.encoder.encode(episode, self.phase), dtype=np.float32)
-        self._context_info = {
-            "terrain_id": episode.id,
-            "context": self.encoder.told_levels(episode, self.phase),
-        }
+        self._tell(episode.id, views, 0)
         return self._augment(obs), self._info(info)
+
+    def _changing(self, episode: ScenarioTerrain) -> tuple[tuple[ScenarioTerrain, ...], Ground]:
+        """The episode's segments (what is said of each stretch) and its ground.
+
+        A training episode changes ground with probability ``transitions``: a second training
+        terrain (its own sentence, spoken as the pack says) from a boundary drawn in ``boundary``.
+        """
+        if not self.transitions or len(self.terrains) < 2 or self._terrain_rng.random() >= self.transitions:
+            return episode.views(), episode.ground
+        others = [t for t in self.terrains if t.id != episode.id]
+        second = self._spoken_variant(others[int(self._terrain_rng.integers(len(others)))])
+        at = float(self._terrain_rng.uniform(*self.boundary))
+        ground = Ground((Patch(0.0, episode.terrain), Patch(at, second.terrain)))
+        return (episode, second), ground
+
+    def _tell(self, terrain_id: str, views: tuple[ScenarioTerrain, ...], segment: int) -> None:
+        """Encode segment ``segment``'s sentence: the context from this step on."""
+        told = views[segment]
+        self._segment = segment
+        self._context = np.asarray(self.encoder.encode(told, self.phase), dtype=np.float32)
+        self._context_info = {
+            "terrain_id": terrain_id,
+            "context": self.encoder.told_levels(told, self.phase),
+            "segment": segment,
+        }
 
     def _next_terrain(self) -> ScenarioTerrain:
         if self.selector == "cycle":
@@ -131,6 +179,10 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         """Step the inner env and append the episode's context."""
         obs, reward, terminated, truncated, info = self.env.step(action)
         self._stepped = True
+        views = self._walk[0]
+        if len(views) > 1 and info["patch"] != self._segment:
+            # The base crossed a boundary: this step's observation already carries the new context.
+            self._tell(self._context_info["terrain_id"], views, int(info["patch"]))
         return self._augment(obs), reward, terminated, truncated, self._info(info)
 
     def _info(self, info: dict[str, Any]) -> dict[str, Any]:
@@ -139,6 +191,7 @@ class ContextObservationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
             **info,
             "terrain_id": self._context_info["terrain_id"],
             "context": dict(self._context_info["context"]),
+            "segment": self._context_info["segment"],
         }
 
     def _augment(self, obs: np.ndarray) -> np.ndarray:
@@ -164,4 +217,13 @@ def make_context_env(
     encoder = load_encoder(method, pack, **dict(encoder_options or {}))
     env = gym.make(lancar_bench.ENV_ID, max_episode_steps=episode_steps, **dict(env_options or {}))
     spoken = pack.training_spoken if phase == "train" else None
-    return ContextObservationWrapper(env, encoder, terrains, phase, selector=selector, spoken=spoken)
+    return ContextObservationWrapper(
+        env,
+        encoder,
+        terrains,
+        phase,
+        selector=selector,
+        spoken=spoken,
+        transitions=pack.training_transitions if phase == "train" else 0.0,
+        boundary=pack.training_boundary,
+    )

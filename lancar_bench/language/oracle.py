@@ -28,7 +28,8 @@ class OracleTranslator(Translator):
             packs = load_all_scenarios()
         self._by_text: dict[str, tuple[str, ScenarioTerrain]] = {}
         for pack in packs:
-            for entry in (*pack.training, *training_variants(pack), *pack.cases):
+            segments = [view for case in pack.cases if case.segments for view in case.views()]
+            for entry in (*pack.training, *training_variants(pack), *pack.cases, *segments):
                 self._by_text.setdefault(self._key(entry.description), (pack.name, entry))
 
     @staticmethod

@@ -6,7 +6,8 @@ from lancar_bench.matrix import TrainCell
 CONTRACT = (
     "run_id", "scenario", "case", "context_level", "method", "backbone", "seed", "episode", "eval_seed",
     "reward", "distance", "steps", "fell", "translator", "level_restitution", "level_lateral_friction",
-    "level_rolling_friction", "level_stiffness", "level_damping", "config_hash",
+    "level_rolling_friction", "level_stiffness", "level_damping", "config_hash", "segment_distance",
+    "fell_segment",
 )  # fmt: skip
 
 
