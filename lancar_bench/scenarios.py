@@ -27,6 +27,22 @@ A pack is a TOML file (the paper's is ``scenarios/lancar-paper.toml``)::
     [cases.why]                   # one sentence per property justifying its value
     restitution = "..."
 
+A case whose ground changes along the way has segments instead of one ``text`` and ``terrain``
+(``scenarios/lancar-transitions.toml``)::
+
+    [[cases.segments]]
+    from = 0.0                    # metres along x where this stretch begins
+    text = "The path is dry concrete,"
+    terrain = { ... }
+    [[cases.segments]]
+    from = 0.7
+    roughness = 1.5               # cm, optional
+    text = "but after the bridge it is covered in ice."
+    terrain = { ... }
+
+and ``[training]`` may ask for training episodes that change ground: ``transitions = 0.5`` (their
+share) and ``boundary = [0.5, 1.0]`` (where, in metres).
+
 A malformed pack fails to load with a :class:`ScenarioError` naming the file, the case and the
 field.
 """
