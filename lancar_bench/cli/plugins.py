@@ -100,19 +100,29 @@ def scenarios_show(name: Annotated[str, typer.Argument(help="Pack name, e.g. lan
     table.add_column("text", min_width=28, ratio=1)
     table.add_column("true levels (value)", no_wrap=True)
     for case in pack.cases:
-        truth, values = case.true_levels, case.terrain.as_dict()
-        lines = [
-            f"{p}: {truth[p]} ({values[p]:g})" + ("" if p in case.informs else " [dim]unspoken[/dim]")
-            for p in PROPERTY_NAMES
-        ]
-        table.add_row(
-            escape(f"{case.id} ({case.context_level})\n{case.name}"),
-            escape(case.description),
-            "\n".join(lines),
-        )
+        for number, (view, segment) in enumerate(zip(case.views(), case.segments or (None,), strict=True)):
+            truth, values = view.true_levels, view.terrain.as_dict()
+            lines = [
+                f"{p}: {truth[p]} ({values[p]:g})" + ("" if p in view.informs else " [dim]unspoken[/dim]")
+                for p in PROPERTY_NAMES
+            ]
+            where = (
+                ""
+                if segment is None
+                else f"\nfrom {segment.start:g} m"
+                + (f", rough {segment.roughness:g} cm" if segment.roughness else "")
+            )
+            heading = f"{case.id} ({case.context_level})\n{case.name}" if number == 0 else ""
+            table.add_row(escape(heading + where), escape(view.description), "\n".join(lines))
     console.print(table)
     borrowed = f" (those of {pack.training_from})" if pack.training_from else ""
+    changing = (
+        f"; {pack.training_transitions:.0%} of training episodes change ground between "
+        f"{pack.training_boundary[0]:g} and {pack.training_boundary[1]:g} m"
+        if pack.training_transitions
+        else ""
+    )
     console.print(
-        f"{len(pack.training)} training terrains{borrowed}, sampled with seed {pack.training_seed}",
+        f"{len(pack.training)} training terrains{borrowed}, sampled with seed {pack.training_seed}{changing}",
         markup=False,
     )
