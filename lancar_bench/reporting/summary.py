@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import statistics
+
 import pandas as pd
 
 from lancar_bench.labels import BACKBONES, METHODS, backbone_label, method_label, ordered
@@ -177,16 +179,22 @@ def _verdict(label: str, result) -> str:
 
 
 def _plateau_section(curves: pd.DataFrame) -> list[str]:
-    """How much each (backbone, method)'s mean training curve gained in its last fifth."""
+    """How much each (backbone, method)'s training gained in its last fifth.
+
+    The mean curve's gain, and each seed's (their median, and the lowest and highest).
+    """
     lines = [
         "",
         "# Training",
         "",
-        "Gain of the mean training curve (over seeds) in the last fifth of training: the mean reward",
-        "over the last tenth of the steps against the tenth ending at 80%. Under 2% is a plateau.",
+        "Gain in the last fifth of training: the mean reward over the last tenth of the steps against",
+        "the tenth ending at 80%, of the mean training curve over seeds, and of each seed's own curve.",
+        "Under 2% is a plateau. The curve is each update's mean over its candidates' episodes, so one",
+        "perturbed candidate that falls drags an update down: a seed with such dips in the tenth",
+        "ending at 80% shows a gain that is exploration noise; the median over seeds is robust to it.",
         "",
-        "| Backbone | Method | seeds | last-fifth gain |",
-        "|---|---|---|---|",
+        "| Backbone | Method | seeds | last-fifth gain (mean curve) | per seed: median [lowest, highest] |",
+        "|---|---|---|---|---|",
     ]
     for backbone in ordered(BACKBONES, curves["backbone"]):
         for method in ordered(METHODS, curves["method"]):
@@ -195,7 +203,12 @@ def _plateau_section(curves: pd.DataFrame) -> list[str]:
                 continue
             gain = last_fifth_gain(part)
             shown = "–" if gain is None else f"{gain:+.1f}%"
+            seeds = [g for _, one in part.groupby("seed") if (g := last_fifth_gain(one)) is not None]
+            per_seed = (
+                f"{statistics.median(seeds):+.1f}% [{min(seeds):+.1f}%, {max(seeds):+.1f}%]" if seeds else "–"
+            )
             lines.append(
-                f"| {backbone_label(backbone)} | {method_label(method)} | {part.seed.nunique()} | {shown} |"
+                f"| {backbone_label(backbone)} | {method_label(method)} | {part.seed.nunique()} | {shown} "
+                f"| {per_seed} |"
             )
     return lines
