@@ -48,3 +48,12 @@ def test_a_mapping_or_terrain_is_one_flat_patch_and_a_list_is_patches():
 def test_bad_patches_raise_a_value_error_naming_the_patch(patches, message):
     with pytest.raises(ValueError, match=message):
         Ground.of(patches)
+
+
+def test_segment_distances_split_a_walk_at_the_boundaries():
+    from lancar_bench.evaluation import segment_distances
+
+    assert segment_distances([0.0], -0.01, 1.5) == (1.51,)
+    assert segment_distances([0.0, 0.7], -0.01, 1.5) == pytest.approx((0.71, 0.8))
+    assert segment_distances([0.0, 0.7], 0.0, 0.4) == (0.4, 0.0)
+    assert segment_distances([0.0, 0.7], 0.0, -0.2) == (0.0, 0.0)  # walked backwards
