@@ -89,8 +89,10 @@ def test_missing_property_and_bad_level_and_informs_are_named():
     with pytest.raises(ScenarioError, match="case 'A': field 'terrain' is missing stiffness"):
         parse_pack(table, source="p")
     table = paper_table()
-    table["cases"][1]["level"] = "medium"
-    with pytest.raises(ScenarioError, match="case 'B': field 'level' is 'medium'"):
+    table["cases"][1]["context_level"] = "medium"
+    with pytest.raises(
+        ScenarioError, match="case 'B': field 'context_level' is 'medium'; valid context levels"
+    ):
         parse_pack(table, source="p")
     table = paper_table()
     table["cases"][1]["informs"] = ["friction"]
@@ -179,9 +181,10 @@ def test_a_bad_spoken_setting_names_the_field_and_the_valid_counts(spoken):
 
 def test_a_case_says_its_context_level_under_that_name_or_its_former_one():
     table = paper_table()
-    for case in table["cases"]:
-        case["context_level"] = case.pop("level")
     assert parse_pack(table, source="p").case("G").context_level == "high"
-    table["cases"][6]["level"] = "high"
+    for case in table["cases"]:
+        case["level"] = case.pop("context_level")
+    assert parse_pack(table, source="p").case("G").context_level == "high"
+    table["cases"][6]["context_level"] = "high"
     with pytest.raises(ScenarioError, match="case 'G': give 'context_level' or its former name 'level'"):
         parse_pack(table, source="p")
