@@ -112,3 +112,16 @@ def fake_plugins(monkeypatch):
     registry.load_scenario.cache_clear()
     yield extra
     registry.load_scenario.cache_clear()
+
+
+def corner_terrains():
+    """The 32 corners of the five-property box: every property at its lower or upper bound."""
+    import itertools
+
+    from lancar_bench.terrain import PROPERTY_NAMES, PROPERTY_SPACE
+
+    for bits in itertools.product((0, 1), repeat=len(PROPERTY_NAMES)):
+        yield {
+            name: PROPERTY_SPACE[name].upper if bit else PROPERTY_SPACE[name].lower
+            for name, bit in zip(PROPERTY_NAMES, bits, strict=True)
+        }

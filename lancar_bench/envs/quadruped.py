@@ -297,8 +297,6 @@ class QuadrupedEnv(gym.Env):
         self._filtered_action = [0.0] * ACTION_DIM
         self._gait_frame = self.gait.frame(0.0)
         self._patch_values = [patch.terrain.as_dict() for patch in self.ground.patches]
-        self._patch_starts = [patch.start for patch in self.ground.patches]
-        self._terrain_values = self._patch_values[0]
         pos, _ = client.getBasePositionAndOrientation(self._robot)
         self._origin = self._last_pos = pos
         self._last_velocity, _ = client.getBaseVelocity(self._robot)
@@ -408,10 +406,7 @@ class QuadrupedEnv(gym.Env):
 
     def _info(self, pos: Any, fell: bool, weighted: list[float]) -> dict[str, Any]:
         """The step's info; ``weighted``: the weighted reward terms in REWARD_TERMS order."""
-        patch = 0
-        if len(self._patch_starts) > 1:
-            while patch + 1 < len(self._patch_starts) and pos[0] >= self._patch_starts[patch + 1]:
-                patch += 1
+        patch = self.ground.index_at(pos[0]) if len(self._patch_values) > 1 else 0
         info: dict[str, Any] = {
             "distance": pos[0] - self._origin[0],
             "drift": abs(pos[1] - self._origin[1]),

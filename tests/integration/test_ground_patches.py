@@ -1,11 +1,9 @@
 """Ground that changes under the robot, through the real env and PyBullet's contact points."""
 
-import itertools
-
 import numpy as np
 import pytest
 
-from lancar_bench.terrain import PROPERTY_NAMES, PROPERTY_SPACE
+from tests.conftest import corner_terrains
 
 ICE = {"lateral_friction": 0.05, "stiffness": 0.95, "damping": 0.02}
 CONCRETE = {"lateral_friction": 0.8, "stiffness": 1.0}
@@ -55,11 +53,7 @@ def test_the_same_seed_and_patches_give_the_same_walk_and_a_rough_field_is_seede
 @pytest.mark.slow
 def test_every_corner_of_the_property_box_is_stable_on_the_roughest_ground(make_env):
     """No NaN and no foot through the ground at the 32 corners, on 5 cm roughness after a boundary."""
-    for bits in itertools.product((0, 1), repeat=len(PROPERTY_NAMES)):
-        terrain = {
-            name: PROPERTY_SPACE[name].upper if bit else PROPERTY_SPACE[name].lower
-            for name, bit in zip(PROPERTY_NAMES, bits, strict=True)
-        }
+    for terrain in corner_terrains():
         env = make_env()
         inner = env.unwrapped
         env.reset(

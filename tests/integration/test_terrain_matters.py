@@ -1,11 +1,9 @@
 """The ground must change what the robot does, or context cannot help any policy."""
 
-import itertools
-
 import numpy as np
 import pytest
 
-from lancar_bench.terrain import PROPERTY_NAMES, PROPERTY_SPACE
+from tests.conftest import corner_terrains
 
 SEEDS = (0, 1, 2)
 
@@ -41,11 +39,7 @@ def test_soft_damped_ground_rewards_differ_clearly_from_stiff_undamped(make_env)
 @pytest.mark.slow
 def test_every_corner_of_the_property_box_simulates_stably(make_env):
     """No NaN and no foot sinking through the ground anywhere in the paper's ranges."""
-    for bits in itertools.product((0, 1), repeat=len(PROPERTY_NAMES)):
-        terrain = {
-            name: PROPERTY_SPACE[name].upper if bit else PROPERTY_SPACE[name].lower
-            for name, bit in zip(PROPERTY_NAMES, bits, strict=True)
-        }
+    for terrain in corner_terrains():
         env = make_env()
         inner = env.unwrapped
         obs, _ = env.reset(seed=0, options={"terrain": terrain})
