@@ -18,6 +18,8 @@ AGENTS_DIR = "agents"
 CELLS_DIR = "cells"
 TIMING_SUFFIX = ".timing.json"
 CURVE_FILE = "training_curve.csv"
+EVALUATION_CURVE_FILE = "evaluation_curve.csv"
+"""The policy itself evaluated at points of its training (:mod:`lancar_bench.evaluation_curve`)."""
 TRANSLATIONS_FILE = "translations.json"
 """Every sentence a run's policies can be told, translated once by the run's translator."""
 

@@ -9,3 +9,8 @@ EVALUATION_SEED_BASE = 1_000_000
 def evaluation_seeds(episodes: int, base: int = EVALUATION_SEED_BASE) -> list[int]:
     """The reset seed of each evaluation episode: the same for every method and backbone."""
     return [base + episode for episode in range(episodes)]
+
+
+CURVE_SEED = 2_000_000
+"""The reset seed of every evaluation-curve episode (:mod:`lancar_bench.evaluation_curve`): the same at
+every point of a training, so two points differ only by the policy; far from evaluation seeds."""

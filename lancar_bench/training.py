@@ -3,7 +3,9 @@
 Every training episode walks one of the pack's training terrains, and the context wrapper
 attaches that terrain's context for the chosen method (encoder). What a trained agent leaves in
 its folder: ``model.zip``, ``normaliser.json`` (observation statistics, when used),
-``training_curve.csv`` (step, episodes, mean episode reward, wall seconds) and ``config.json``
+``training_curve.csv`` (step, episodes, mean episode reward, wall seconds),
+``evaluation_curve.csv`` (the policy itself at evenly spaced points, when ``curve_points`` asks
+for it; :mod:`lancar_bench.evaluation_curve`) and ``config.json``
 (the resolved configuration). The folder is written under a temporary name and renamed when
 complete, so a killed run never leaves a half-written agent.
 """
@@ -24,7 +26,8 @@ from lancar_bench.atomic import atomic_folder
 from lancar_bench.backbones.base import merge_hyperparameters
 from lancar_bench.encoders.wrapper import make_context_env
 from lancar_bench.errors import LancarError
-from lancar_bench.layout import CONFIG_FILE, CURVE_FILE
+from lancar_bench.evaluation_curve import EvaluationCurve, write_evaluation_curve
+from lancar_bench.layout import CONFIG_FILE, CURVE_FILE, EVALUATION_CURVE_FILE
 from lancar_bench.presets import check_preset
 from lancar_bench.provenance import package_versions
 from lancar_bench.registry import load_plugin, load_scenario, resolve
@@ -49,6 +52,8 @@ class TrainingConfig:
     train_steps: int = 0
     episode_steps: int = 0
     n_envs: int = 1
+    curve_points: int = 0
+    """Points of the evaluation curve (0: none); see :mod:`lancar_bench.evaluation_curve`."""
     hyperparameters: dict[str, Any] = field(default_factory=dict)
     encoder_options: dict[str, Any] = field(default_factory=dict)
     env_options: dict[str, Any] = field(default_factory=dict)
@@ -70,8 +75,12 @@ def resolve_config(
     hyperparameters: Mapping[str, Any] | None = None,
     encoder_options: Mapping[str, Any] | None = None,
     env_options: Mapping[str, Any] | None = None,
+    curve_points: int | None = None,
 ) -> TrainingConfig:
-    """Check every name and merge backbone defaults, the preset and explicit overrides."""
+    """Check every name and merge backbone defaults, the preset and explicit overrides.
+
+    ``curve_points``: the evaluation curve's points (None: the preset's ``curve_points``, 0: none).
+    """
     table = check_preset(preset)
     resolve("encoders", method)
     backbone_class = load_plugin("backbones", backbone)
@@ -93,6 +102,9 @@ def resolve_config(
     for name, value in (("train steps", steps), ("episode steps", limit), ("n_envs", workers)):
         if value < 1:
             raise LancarError(f"{name} must be at least 1, got {value}")
+    points = int(curve_points if curve_points is not None else table.get("curve_points", 0))
+    if points < 0:
+        raise LancarError(f"curve points must be 0 (no evaluation curve) or more, got {points}")
     return TrainingConfig(
         backbone=backbone,
         method=method,
@@ -102,6 +114,7 @@ def resolve_config(
         train_steps=steps,
         episode_steps=limit,
         n_envs=workers,
+        curve_points=points,
         hyperparameters=hp,
         encoder_options=dict(encoder_options or {}),
         env_options=dict(env_options or {}),
@@ -182,6 +195,8 @@ def train(
     if out.exists():
         raise LancarError(f"output folder {str(out)!r} already exists; choose a new --out")
     backbone = build_backbone(config)
+    curve = EvaluationCurve(config) if config.curve_points else None
+    backbone.checkpoints = curve
     if tensorboard is not None:
         check_tensorboard()
         backbone.tensorboard_run = Path(tensorboard) / out.name
@@ -195,15 +210,22 @@ def train(
             backbone.save(partial)
             write_curve(partial / CURVE_FILE, backbone.curve)
             steps = backbone.curve[-1].steps if backbone.curve else config.train_steps
+            timing = timing_record(seconds - (curve.seconds if curve else 0.0), steps)
+            if curve is not None:
+                curve.finish(steps, backbone.predict)
+                write_evaluation_curve(partial / EVALUATION_CURVE_FILE, curve.points)
+                timing["evaluation_curve"] = timing_record(curve.seconds, curve.env_steps)
             record = {
                 "config": config.as_dict(),
                 "versions": package_versions(),
-                "timing": timing_record(seconds, steps),
+                "timing": timing,
                 "files": sorted(p.name for p in partial.iterdir()) + [CONFIG_FILE],
             }
             (partial / CONFIG_FILE).write_text(json.dumps(record, indent=2))
     finally:
         backbone.close()
+        if curve is not None:
+            curve.close()
     return out
 
 

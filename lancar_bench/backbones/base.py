@@ -8,7 +8,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Protocol
 
 import gymnasium as gym
 import numpy as np
@@ -30,6 +30,16 @@ class TrainingProgress:
 
 
 ProgressCallback = Callable[[TrainingProgress], None]
+
+Actor = Callable[[np.ndarray], np.ndarray]
+"""A policy as a function of one raw observation."""
+
+
+class CheckpointListener(Protocol):
+    """What :meth:`Backbone.offer_checkpoint` hands the current policy to (the evaluation curve)."""
+
+    def offer(self, steps: int, current_actor: Callable[[], Actor]) -> None:
+        """Evaluate ``current_actor()`` if a point is due at ``steps``."""
 
 
 PRESETS_KEY = "presets"
@@ -94,6 +104,9 @@ class Backbone(ABC):
         )
         self.curve: list[TrainingProgress] = []
         """The training curve :meth:`learn` records (written as ``training_curve.csv``)."""
+        self.checkpoints: CheckpointListener | None = None
+        """The evaluation curve, set before :meth:`learn` when the training asks for one; see
+        :meth:`offer_checkpoint`."""
         self.tensorboard_run: Path | None = None
         """A folder for this training's TensorBoard run, set before :meth:`build` when the user asks
         for one (``--tensorboard``); a backbone without TensorBoard support ignores it."""
@@ -146,6 +159,23 @@ class Backbone(ABC):
     @abstractmethod
     def load(cls, folder: Path, hyperparameters: Mapping[str, Any] | None = None) -> Backbone:
         """A backbone ready to :meth:`predict`, from what :meth:`save` wrote."""
+
+    def offer_checkpoint(self, steps: int) -> None:
+        """Offer the current policy to the evaluation curve, if there is one.
+
+        A backbone calls this in :meth:`learn` between updates, with the env steps trained so far;
+        one that never calls it gets an evaluation curve of its final policy only.
+        """
+        if self.checkpoints is not None:
+            self.checkpoints.offer(steps, self.current_actor)
+
+    def current_actor(self) -> Actor:
+        """The policy as it is now, frozen: later training must not change what it returns.
+
+        The default is :meth:`predict`, right for a backbone whose training does not touch the
+        weights or statistics while the returned actor is used (it is used at once, between updates).
+        """
+        return self.predict
 
     def close(self) -> None:  # noqa: B027 - optional hook
         """Release envs and worker processes."""

@@ -19,7 +19,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from lancar_bench.backbones.base import Backbone, EnvFactory, ProgressCallback, TrainingProgress
+from lancar_bench.backbones.base import Actor, Backbone, EnvFactory, ProgressCallback, TrainingProgress
 from lancar_bench.errors import LancarError
 
 MODEL_FILE = "model.zip"
@@ -128,10 +128,14 @@ class ProgressRecorder:
             self.on_progress(row)
 
 
-def _sb3_callback(recorder: ProgressRecorder) -> Any:
+def _sb3_callback(recorder: ProgressRecorder, backbone: Backbone) -> Any:
     from stable_baselines3.common.callbacks import BaseCallback
 
     class Callback(BaseCallback):
+        def _on_rollout_start(self) -> None:
+            # Between updates in every SB3 algorithm (ARS: before a new set of candidates).
+            backbone.offer_checkpoint(self.num_timesteps)
+
         def _on_step(self) -> bool:
             if not recorder.episodes_from_buffer:
                 for info in self.locals.get("infos", []):
@@ -234,7 +238,7 @@ class Sb3Backbone(Backbone):
         """Train, recording the training curve in :attr:`curve`."""
         recorder = ProgressRecorder(log_every, on_progress, episodes_from_buffer=self.episodes_per_rollout)
         self.model.learn(
-            total_timesteps=int(total_steps), callback=_sb3_callback(recorder), **self.learn_kwargs()
+            total_timesteps=int(total_steps), callback=_sb3_callback(recorder, self), **self.learn_kwargs()
         )
         self.curve = recorder.rows
         self.normaliser = self._normaliser_state()
@@ -253,6 +257,19 @@ class Sb3Backbone(Backbone):
             "clip_obs": float(self.vec_env.clip_obs),
             "epsilon": float(self.vec_env.epsilon),
         }
+
+    def current_actor(self) -> Actor:
+        """The policy now, scaling observations by a frozen copy of the statistics so far."""
+        from lancar_bench.backbones.actors import policy_actor  # torch, on first use
+
+        actor = policy_actor(self.model.policy)
+        state = self._normaliser_state()
+        if state is None:
+            return lambda observation: actor(np.asarray(observation, np.float32))
+        from lancar_bench.backbones.normalise import ObservationScaler
+
+        scale = ObservationScaler.of_state(state)
+        return lambda observation: actor(scale(np.asarray(observation, np.float32)))
 
     # ------------------------------------------------------------------ inference
     def normalise(self, observation: np.ndarray) -> np.ndarray:

@@ -41,6 +41,15 @@ def train(
         Path | None,
         typer.Option("--tensorboard", help="TensorBoard log folder; the run is named like --out."),
     ] = None,
+    curve_points: Annotated[
+        int | None,
+        typer.Option(
+            "--curve-points",
+            min=0,
+            help="Evaluation-curve points: the policy on every training terrain at 0, T/p, ... and T "
+            "(default: the preset's; 0: none).",
+        ),
+    ] = None,
 ) -> None:
     """Train one agent by domain randomisation over the scenario's training terrains."""
     from lancar_bench.cli.progress import progress_bar
@@ -63,6 +72,7 @@ def train(
         episode_steps=episode_steps,
         n_envs=n_envs,
         hyperparameters=parse_hyperparameters(hp),
+        curve_points=curve_points,
     )
     with progress_bar(console, "reward {task.fields[reward]}") as progress:
         task = progress.add_task(f"{backbone}/{method}", total=config.train_steps, reward="-")

@@ -7,24 +7,54 @@ from pathlib import Path
 import pandas as pd
 
 from lancar_bench.labels import BACKBONES, METHODS, backbone_label, method_label, ordered
-from lancar_bench.layout import CURVE_FILE
+from lancar_bench.layout import CURVE_FILE, EVALUATION_CURVE_FILE
 from lancar_bench.matrix import TrainCell
 from lancar_bench.reporting.inputs import normalise_results
-from lancar_bench.reporting.statistics import aggregate_interval, aggregate_score, mean_curve, score_matrix
+from lancar_bench.reporting.statistics import (
+    aggregate_interval,
+    aggregate_score,
+    evaluation_means,
+    mean_curve,
+    mean_evaluation_curve,
+    score_matrix,
+)
 from lancar_bench.reporting.tables import case_groups
 
 
 def load_curves(agents_dir: Path) -> pd.DataFrame:
     """Every agent's training curve, with method, backbone and seed columns."""
+    return _agent_tables(agents_dir, CURVE_FILE)
+
+
+def load_evaluation_curves(agents_dir: Path) -> pd.DataFrame:
+    """Every agent's evaluation curve (``evaluation_curve.csv``), with method, backbone and seed columns."""
+    return _agent_tables(agents_dir, EVALUATION_CURVE_FILE)
+
+
+def _agent_tables(agents_dir: Path, name: str) -> pd.DataFrame:
     frames = []
     for folder in sorted(Path(agents_dir).glob("*__*__s*")):
-        curve = folder / CURVE_FILE
+        table = folder / name
         agent = TrainCell.from_key(folder.name)
-        if agent is None or not curve.is_file():
+        if agent is None or not table.is_file():
             continue
-        frame = pd.read_csv(curve)
+        frame = pd.read_csv(table)
         frames.append(frame.assign(method=agent.method, backbone=agent.backbone, seed=agent.seed))
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def _mean_line(ax, x: pd.Series, mean: pd.Series, spread: pd.Series, seeds: int, method: str) -> None:
+    """A method's mean over seeds, with a band of ±1 standard deviation when there are several."""
+    label = method_label(method) + (f" ({seeds} seeds)" if seeds > 1 else "")
+    (line,) = ax.plot(x.to_numpy(), mean.to_numpy(), label=label, linewidth=1.4)
+    if seeds > 1:
+        ax.fill_between(
+            x.to_numpy(),
+            (mean - spread).to_numpy(),
+            (mean + spread).to_numpy(),
+            color=line.get_color(),
+            alpha=0.2,
+        )
 
 
 def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
@@ -57,18 +87,8 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
             if part.empty:
                 continue
             averaged = mean_curve(part)
-            mean, spread = averaged["mean"], averaged["std"]
-            seeds = part.seed.nunique()
-            label = method_label(method) + (f" ({seeds} seeds)" if seeds > 1 else "")
-            (line,) = ax.plot(mean.index, mean.to_numpy(), label=label, linewidth=1.4)
-            if seeds > 1:
-                ax.fill_between(
-                    mean.index,
-                    (mean - spread).to_numpy(),
-                    (mean + spread).to_numpy(),
-                    color=line.get_color(),
-                    alpha=0.2,
-                )
+            steps = pd.Series(averaged.index, index=averaged.index)
+            _mean_line(ax, steps, averaged["mean"], averaged["std"], part.seed.nunique(), method)
             written.append(_per_seed_figure(plt, part, backbone, method, out_dir))
         ax.set(title=backbone_label(backbone), xlabel="environment steps")
         if column == 0:
@@ -81,6 +101,46 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
     figure.savefig(combined, dpi=110)
     plt.close(figure)
     return [combined, *written]
+
+
+def plot_evaluation_curves(points: pd.DataFrame, out_dir: Path) -> list[Path]:
+    """``evaluation_curves.png``: the policy's own return during training, a panel per backbone.
+
+    A line per method: the mean over seeds of the policy's mean return over the training terrains
+    at each point of its evaluation curve (:mod:`lancar_bench.evaluation_curve`), band ±1 std over seeds.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if points.empty:
+        return []
+    backbones = ordered(BACKBONES, points.backbone)
+    figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
+    for column, backbone in enumerate(backbones):
+        ax = axes[0][column]
+        for method in ordered(METHODS, points.method):
+            part = points[(points.backbone == backbone) & (points.method == method)]
+            if part.empty:
+                continue
+            mean = mean_evaluation_curve(evaluation_means(part))
+            _mean_line(ax, mean["step"], mean["reward"], mean["std"], part.seed.nunique(), method)
+        ax.axvline(
+            0.8 * points[points.backbone == backbone].step.max(), color="grey", linewidth=0.6, linestyle=":"
+        )
+        ax.set(title=backbone_label(backbone), xlabel="environment steps")
+        if column == 0:
+            ax.set_ylabel("policy's return, training terrains")
+        ax.legend(fontsize=7)
+    figure.suptitle(
+        "the policy itself at points of its training (mean over seeds, band ±1 std; dotted: 80%)", fontsize=8
+    )
+    figure.tight_layout()
+    path = Path(out_dir) / "evaluation_curves.png"
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return [path]
 
 
 def _per_seed_figure(plt, part: pd.DataFrame, backbone: str, method: str, out_dir: Path) -> Path:

@@ -9,22 +9,31 @@ import pandas as pd
 from lancar_bench.atomic import write_text_atomic
 from lancar_bench.errors import LancarError
 from lancar_bench.layout import EPISODES_FILE
-from lancar_bench.reporting.figures import load_curves, plot_aggregates, plot_training_curves
+from lancar_bench.reporting.figures import (
+    load_curves,
+    load_evaluation_curves,
+    plot_aggregates,
+    plot_evaluation_curves,
+    plot_training_curves,
+)
 from lancar_bench.reporting.summary import summary_markdown
 from lancar_bench.reporting.tables import Results, to_latex, to_markdown
 from lancar_bench.store import RunStore
 
 
 def write_tables(
-    frame: pd.DataFrame | Results, out_dir: Path, curves: pd.DataFrame | None = None
+    frame: pd.DataFrame | Results,
+    out_dir: Path,
+    curves: pd.DataFrame | None = None,
+    evaluation_curves: pd.DataFrame | None = None,
 ) -> list[Path]:
-    """``table.tex``, ``table.md`` and ``summary.md`` for a results table (and its training curves)."""
+    """``table.tex``, ``table.md`` and ``summary.md`` for a results table (and its agents' curves)."""
     out_dir = Path(out_dir)
     results = Results.of(frame)  # aggregated once for all three
     outputs = {
         "table.tex": to_latex(results),
         "table.md": to_markdown(results),
-        "summary.md": summary_markdown(results, curves),
+        "summary.md": summary_markdown(results, curves, evaluation_curves),
     }
     for name, text in outputs.items():
         write_text_atomic(out_dir / name, text)
@@ -36,9 +45,10 @@ def render_run(root: Path) -> tuple[list[Path], pd.DataFrame]:
     store = RunStore(Path(root))
     store.read_record()
     episodes = store.write_episodes()
-    curves = load_curves(store.agents)
-    written = [store.root / EPISODES_FILE, *write_tables(episodes, store.root, curves)]
+    curves, evaluation_curves = load_curves(store.agents), load_evaluation_curves(store.agents)
+    written = [store.root / EPISODES_FILE, *write_tables(episodes, store.root, curves, evaluation_curves)]
     written += plot_training_curves(curves, store.root)
+    written += plot_evaluation_curves(evaluation_curves, store.root)
     written += plot_aggregates(episodes, store.root)
     return written, episodes
 

@@ -205,6 +205,63 @@ def last_fifth_gain(curve: pd.DataFrame) -> float | None:
     return float(100.0 * (late.mean() - before.mean()) / abs(before.mean()))
 
 
+def evaluation_means(points: pd.DataFrame) -> pd.DataFrame:
+    """An evaluation curve per seed: the policy's mean reward over the training terrains per point.
+
+    ``points`` holds rows of ``evaluation_curve.csv`` (``step, terrain_id, reward``, and ``seed``
+    for several agents). Columns ``seed, point, step, reward``; ``point`` counts each seed's points
+    from 0, so seeds whose points fall at slightly different steps (a fall ends an episode early)
+    are compared point by point.
+    """
+    data = points.assign(seed=0) if "seed" not in points.columns else points
+    means = data.groupby(["seed", "step"], as_index=False)["reward"].mean().sort_values(["seed", "step"])
+    return means.assign(point=means.groupby("seed").cumcount())[["seed", "point", "step", "reward"]]
+
+
+def last_fifth_points(curve: pd.DataFrame) -> tuple[pd.Series, pd.Series] | None:
+    """The point of an evaluation curve nearest 80% of its steps, and its last point.
+
+    ``curve`` has ``step`` and ``reward`` (one seed's :func:`evaluation_means`, or their mean);
+    None with fewer than two points.
+    """
+    curve = curve.dropna(subset=["reward"]).sort_values("step")
+    if len(curve) < 2:
+        return None
+    end, earlier = curve.iloc[-1], curve.iloc[:-1]
+    nearest = int(np.argmin(np.abs(earlier["step"].to_numpy() - 0.8 * end["step"])))
+    return earlier.iloc[nearest], end
+
+
+def policy_last_fifth_gain(curve: pd.DataFrame) -> float | None:
+    """Relative gain in percent of the policy's return over the last fifth of training.
+
+    The return at the end against the point nearest 80% of the steps (:func:`last_fifth_points`).
+    The policy is evaluated on the same terrains from the same reset seeds at every point, so the
+    difference is what the last fifth of training changed; under 2% is a plateau.
+    """
+    points = last_fifth_points(curve)
+    if points is None or points[0]["reward"] == 0:
+        return None
+    before, end = points
+    return float(100.0 * (end["reward"] - before["reward"]) / abs(before["reward"]))
+
+
+def mean_evaluation_curve(means: pd.DataFrame) -> pd.DataFrame:
+    """The mean over seeds of :func:`evaluation_means`, point by point (``step`` is the seeds' mean).
+
+    Columns ``point, step, reward, std, seeds``.
+    """
+    grouped = means.groupby("point")
+    return pd.DataFrame(
+        {
+            "step": grouped["step"].mean(),
+            "reward": grouped["reward"].mean(),
+            "std": grouped["reward"].std().fillna(0.0),
+            "seeds": grouped["seed"].nunique(),
+        }
+    ).reset_index()
+
+
 # ---------------------------------------------------------------- cells of the tables
 def bootstrap_ci(
     values: np.ndarray, reps: int = CELL_BOOTSTRAP_REPS, seed: int = BOOTSTRAP_SEED

@@ -11,7 +11,11 @@ from lancar_bench.reporting.statistics import (
     aggregate_interval,
     aggregate_score,
     compare,
+    evaluation_means,
     last_fifth_gain,
+    last_fifth_points,
+    mean_evaluation_curve,
+    policy_last_fifth_gain,
     score_matrix,
 )
 from lancar_bench.reporting.tables import LEVEL_LABELS, Results, case_groups, in_order
@@ -55,14 +59,19 @@ def comparisons(frame: pd.DataFrame | Results) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def summary_markdown(frame: pd.DataFrame | Results, curves: pd.DataFrame | None = None) -> str:
+def summary_markdown(
+    frame: pd.DataFrame | Results,
+    curves: pd.DataFrame | None = None,
+    evaluation_curves: pd.DataFrame | None = None,
+) -> str:
     """``summary.md``: the comparisons as the paper states them, then with intervals over seeds.
 
     With episode rows from several training seeds, every comparison gets the difference of
     aggregates with its 95% stratified-bootstrap interval, the relative difference and P(X > Y)
     (:mod:`lancar_bench.reporting.statistics`), and a sentence saying whether the methods can be told apart
     at this budget. ``curves`` (the agents' training curves) adds how much the last fifth of
-    training gained.
+    training gained; ``evaluation_curves`` (their ``evaluation_curve.csv`` rows) adds the same for
+    the policy's own return, the plateau criterion.
     """
     results = Results.of(frame)
     table = comparisons(results)
@@ -92,6 +101,8 @@ def summary_markdown(frame: pd.DataFrame | Results, curves: pd.DataFrame | None 
     lines += _interval_sections(results)
     if curves is not None and not curves.empty:
         lines += _plateau_section(curves)
+    if evaluation_curves is not None and not evaluation_curves.empty:
+        lines += _policy_plateau_section(evaluation_curves)
     return "\n".join(lines) + "\n"
 
 
@@ -210,5 +221,42 @@ def _plateau_section(curves: pd.DataFrame) -> list[str]:
             lines.append(
                 f"| {backbone_label(backbone)} | {method_label(method)} | {part.seed.nunique()} | {shown} "
                 f"| {per_seed} |"
+            )
+    return lines
+
+
+def _policy_plateau_section(points: pd.DataFrame) -> list[str]:
+    """How much each (backbone, method)'s policy gained in the last fifth, on its evaluation curve."""
+    lines = [
+        "",
+        "## The policy's own return (evaluation curves)",
+        "",
+        "At evenly spaced points of training the policy itself, deterministic, walks every training",
+        "terrain once from the same reset seeds (each agent's `evaluation_curve.csv`). Gain in the last",
+        "fifth: the mean return over the terrains at the end against the point nearest 80% of training,",
+        "of the mean over seeds and of each seed. Two points differ only by what training changed in",
+        "between, so this is the plateau criterion: under 2% is a plateau.",
+        "",
+        "| Backbone | Method | seeds | return at 80% → end (mean over seeds) | last-fifth gain "
+        "(mean over seeds) | per seed: median [lowest, highest] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for backbone in ordered(BACKBONES, points["backbone"]):
+        for method in ordered(METHODS, points["method"]):
+            part = points[(points.backbone == backbone) & (points.method == method)]
+            if part.empty:
+                continue
+            means = evaluation_means(part)
+            mean = mean_evaluation_curve(means)
+            gain = policy_last_fifth_gain(mean)
+            seeds = [g for _, one in means.groupby("seed") if (g := policy_last_fifth_gain(one)) is not None]
+            ends = last_fifth_points(mean)
+            per_seed = (
+                f"{statistics.median(seeds):+.1f}% [{min(seeds):+.1f}%, {max(seeds):+.1f}%]" if seeds else "–"
+            )
+            lines.append(
+                f"| {backbone_label(backbone)} | {method_label(method)} | {means.seed.nunique()} "
+                f"| {'–' if ends is None else f'{ends[0].reward:.1f} → {ends[1].reward:.1f}'} "
+                f"| {'–' if gain is None else f'{gain:+.1f}%'} | {per_seed} |"
             )
     return lines

@@ -5,10 +5,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from lancar_bench.reporting.figures import plot_aggregates, plot_training_curves
+from lancar_bench.reporting.figures import plot_aggregates, plot_evaluation_curves, plot_training_curves
 from lancar_bench.reporting.statistics import (
     compare,
+    evaluation_means,
     last_fifth_gain,
+    last_fifth_points,
+    mean_evaluation_curve,
+    policy_last_fifth_gain,
     probability_of_improvement,
     score_matrix,
 )
@@ -147,3 +151,47 @@ def test_the_aggregates_figure_is_written(tmp_path):
     data = episodes({"none": 0.0, "embedding": 30.0})
     assert plot_aggregates(data, tmp_path) == [tmp_path / "aggregates.png"]
     assert (tmp_path / "aggregates.png").stat().st_size > 0
+
+
+def evaluation_points(gains: dict[str, list[float]], steps=(0, 80, 160, 240, 320, 400)) -> pd.DataFrame:
+    """``evaluation_curve.csv`` rows of several agents: two terrains, return rising to 100 at 320 steps,
+    then changed by each seed's gain (percent) at the end. Seeds log slightly different steps."""
+    rows = []
+    for method, per_seed in gains.items():
+        for seed, gain in enumerate(per_seed):
+            for step in steps:
+                level = 100.0 * min(step, 320) / 320 if step < steps[-1] else 100.0 * (1 + gain / 100)
+                for terrain, offset in (("train-0", -10.0), ("train-1", 10.0)):
+                    reward = level + offset * (step > 0)
+                    rows.append(
+                        {"step": step + seed, "terrain_id": terrain, "reward": reward, "method": method}
+                        | {"backbone": "ars", "seed": seed}
+                    )
+    return pd.DataFrame(rows)
+
+
+def test_policy_plateau_compares_the_end_with_the_point_nearest_80_percent():
+    points = evaluation_points({"none": [1.0, 3.0, -2.0]})
+    means = evaluation_means(points)
+    assert list(means.columns) == ["seed", "point", "step", "reward"] and len(means) == 18
+    one = means[means.seed == 1]
+    before, end = last_fifth_points(one)
+    assert (before.step, before.reward, end.step, end.reward) == (321, 100.0, 401, pytest.approx(103.0))
+    assert policy_last_fifth_gain(one) == pytest.approx(3.0)
+    assert policy_last_fifth_gain(mean_evaluation_curve(means)) == pytest.approx(2.0 / 3.0)
+    assert policy_last_fifth_gain(one.head(1)) is None
+
+
+def test_summary_gives_the_policy_plateau_per_method_with_its_seeds():
+    text = summary_markdown(
+        episodes({"none": 0.0, "embedding": 5.0}),
+        evaluation_curves=evaluation_points({"none": [1.0, 3.0, -2.0], "embedding": [0.5, 0.5, 0.5]}),
+    )
+    assert "## The policy's own return (evaluation curves)" in text
+    assert "| ARS | No-Context | 3 | 100.0 → 100.7 | +0.7% | +1.0% [-2.0%, +3.0%] |" in text
+    assert "| ARS | LANCAR (Embedding) | 3 | 100.0 → 100.5 | +0.5% | +0.5% [+0.5%, +0.5%] |" in text
+
+
+def test_evaluation_curves_figure_draws_a_line_per_method(tmp_path):
+    written = plot_evaluation_curves(evaluation_points({"none": [1.0, 2.0], "oracle": [0.0, 0.0]}), tmp_path)
+    assert written == [tmp_path / "evaluation_curves.png"] and written[0].stat().st_size > 0

@@ -64,3 +64,15 @@ def test_cem_on_the_quadruped_saves_loads_and_is_reproducible(tmp_path):
     assert actions[0].shape == (agent.act_dim,)
     np.testing.assert_array_equal(actions[0], actions[1])
     assert (tmp_path / "a" / "training_curve.csv").read_text().count("\n") == 3  # header + 2 generations
+
+
+def test_cem_offers_its_policy_between_generations_and_the_curve_changes_nothing(tmp_path):
+    budget = {"preset": "smoke", "episode_steps": 20, "train_steps": 640, "seed": 3}
+    curved = train(resolve_config("cem", "none", curve_points=5, **budget), tmp_path / "curve")
+    plain = train(resolve_config("cem", "none", curve_points=0, **budget), tmp_path / "plain")
+    steps = [line.split(",")[0] for line in (curved / "evaluation_curve.csv").read_text().splitlines()[1:]]
+    assert sorted(set(map(int, steps))) == [0, 320, 640]  # two generations of 16 x 20 steps, then the end
+    observation = np.linspace(-1, 1, 16).astype(np.float32)
+    np.testing.assert_array_equal(
+        load_agent(curved)[0].predict(observation), load_agent(plain)[0].predict(observation)
+    )

@@ -123,6 +123,7 @@ class CEMBackbone(Backbone):
         n_elite = max(1, round(population * float(hp["elite_fraction"])))
         start, steps, episodes, generation = time.perf_counter(), 0, 0, 0
         while steps < total_steps:
+            self.offer_checkpoint(steps)  # the evaluation curve, when the training asks for one
             terrain = self.terrain_ids[self.terrain_order[generation % len(self.terrain_ids)]]
             reset_seed = int(self.rng.integers(2**31))
             candidates = self.mean + self.std * self.rng.standard_normal((population, self.mean.size))
