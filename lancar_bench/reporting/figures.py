@@ -133,9 +133,7 @@ def plot_evaluation_curves(points: pd.DataFrame, out_dir: Path) -> list[Path]:
         if column == 0:
             ax.set_ylabel("policy's return, training terrains")
         ax.legend(fontsize=7)
-    figure.suptitle(
-        "the policy itself at points of its training (mean over seeds, band ±1 std; dotted: 80%)", fontsize=8
-    )
+    figure.suptitle("the policy itself during training: mean over seeds, ±1 std; dotted: 80%", fontsize=8)
     figure.tight_layout()
     path = Path(out_dir) / "evaluation_curves.png"
     figure.savefig(path, dpi=110)

@@ -25,6 +25,8 @@ CELL_BOOTSTRAP_REPS = 10_000
 """Replicates of one cell's interval over seeds (one method, backbone and case) in the tables."""
 BOOTSTRAP_SEED = 0
 CONFIDENCE = 0.95
+TERRAIN_AGGREGATES = ("mean", "iqm")
+"""How an evaluation curve's point aggregates the training terrains (:func:`evaluation_means`)."""
 
 
 def score_matrix(frame: pd.DataFrame, method: str, backbone: str, cases: list[str]) -> np.ndarray | None:
@@ -205,16 +207,24 @@ def last_fifth_gain(curve: pd.DataFrame) -> float | None:
     return float(100.0 * (late.mean() - before.mean()) / abs(before.mean()))
 
 
-def evaluation_means(points: pd.DataFrame) -> pd.DataFrame:
-    """An evaluation curve per seed: the policy's mean reward over the training terrains per point.
+def evaluation_means(points: pd.DataFrame, over_terrains: str = "mean") -> pd.DataFrame:
+    """An evaluation curve per seed: the policy's return over the training terrains at each point.
 
     ``points`` holds rows of ``evaluation_curve.csv`` (``step, terrain_id, reward``, and ``seed``
-    for several agents). Columns ``seed, point, step, reward``; ``point`` counts each seed's points
-    from 0, so seeds whose points fall at slightly different steps (a fall ends an episode early)
-    are compared point by point.
+    for several agents). ``over_terrains``: ``"mean"``, or ``"iqm"``, the interquartile mean
+    (rliable's robust aggregate: with 8 terrains the middle 4), which one terrain whose return swings
+    by hundreds between points cannot move alone. Columns ``seed, point, step, reward``; ``point``
+    counts each seed's points from 0, so seeds whose points fall at slightly different steps (a fall
+    ends an episode early) are compared point by point.
     """
+    if over_terrains not in TERRAIN_AGGREGATES:
+        raise ValueError(
+            f"unknown aggregate {over_terrains!r}; valid ones are {', '.join(TERRAIN_AGGREGATES)}"
+        )
     data = points.assign(seed=0) if "seed" not in points.columns else points
-    means = data.groupby(["seed", "step"], as_index=False)["reward"].mean().sort_values(["seed", "step"])
+    grouped = data.groupby(["seed", "step"])["reward"]
+    means = (grouped.mean() if over_terrains == "mean" else grouped.agg(interquartile_mean)).reset_index()
+    means = means.sort_values(["seed", "step"])
     return means.assign(point=means.groupby("seed").cumcount())[["seed", "point", "step", "reward"]]
 
 

@@ -8,6 +8,7 @@ import pandas as pd
 
 from lancar_bench.labels import BACKBONES, METHODS, backbone_label, method_label, ordered
 from lancar_bench.reporting.statistics import (
+    TERRAIN_AGGREGATES,
     aggregate_interval,
     aggregate_score,
     compare,
@@ -233,30 +234,37 @@ def _policy_plateau_section(points: pd.DataFrame) -> list[str]:
         "",
         "At evenly spaced points of training the policy itself, deterministic, walks every training",
         "terrain once from the same reset seeds (each agent's `evaluation_curve.csv`). Gain in the last",
-        "fifth: the mean return over the terrains at the end against the point nearest 80% of training,",
-        "of the mean over seeds and of each seed. Two points differ only by what training changed in",
-        "between, so this is the plateau criterion: under 2% is a plateau.",
+        "fifth: the return over the terrains at the end against the point nearest 80% of training, of",
+        "the mean over seeds and of each seed. Two points differ only by what training changed in",
+        "between, so this is the plateau criterion: under 2% is a plateau. Over the terrains both the",
+        "mean and the interquartile mean (IQM, the middle half), which a single terrain whose return",
+        "swings between points cannot move alone.",
         "",
-        "| Backbone | Method | seeds | return at 80% → end (mean over seeds) | last-fifth gain "
-        "(mean over seeds) | per seed: median [lowest, highest] |",
-        "|---|---|---|---|---|---|",
+        "| Backbone | Method | over terrains | seeds | return at 80% → end (mean over seeds) "
+        "| last-fifth gain (mean over seeds) | per seed: median [lowest, highest] |",
+        "|---|---|---|---|---|---|---|",
     ]
     for backbone in ordered(BACKBONES, points["backbone"]):
         for method in ordered(METHODS, points["method"]):
             part = points[(points.backbone == backbone) & (points.method == method)]
             if part.empty:
                 continue
-            means = evaluation_means(part)
-            mean = mean_evaluation_curve(means)
-            gain = policy_last_fifth_gain(mean)
-            seeds = [g for _, one in means.groupby("seed") if (g := policy_last_fifth_gain(one)) is not None]
-            ends = last_fifth_points(mean)
-            per_seed = (
-                f"{statistics.median(seeds):+.1f}% [{min(seeds):+.1f}%, {max(seeds):+.1f}%]" if seeds else "–"
-            )
-            lines.append(
-                f"| {backbone_label(backbone)} | {method_label(method)} | {means.seed.nunique()} "
-                f"| {'–' if ends is None else f'{ends[0].reward:.1f} → {ends[1].reward:.1f}'} "
-                f"| {'–' if gain is None else f'{gain:+.1f}%'} | {per_seed} |"
-            )
+            for aggregate in TERRAIN_AGGREGATES:
+                lines.append(_policy_plateau_row(part, aggregate))
     return lines
+
+
+def _policy_plateau_row(part: pd.DataFrame, aggregate: str) -> str:
+    means = evaluation_means(part, aggregate)
+    mean = mean_evaluation_curve(means)
+    gain = policy_last_fifth_gain(mean)
+    seeds = [g for _, one in means.groupby("seed") if (g := policy_last_fifth_gain(one)) is not None]
+    ends = last_fifth_points(mean)
+    per_seed = f"{statistics.median(seeds):+.1f}% [{min(seeds):+.1f}%, {max(seeds):+.1f}%]" if seeds else "–"
+    backbone, method = part.backbone.iloc[0], part.method.iloc[0]
+    label = "IQM" if aggregate == "iqm" else aggregate
+    shown_ends = "–" if ends is None else f"{ends[0].reward:.1f} → {ends[1].reward:.1f}"
+    return (
+        f"| {backbone_label(backbone)} | {method_label(method)} | {label} | {means.seed.nunique()} "
+        f"| {shown_ends} | {'–' if gain is None else f'{gain:+.1f}%'} | {per_seed} |"
+    )

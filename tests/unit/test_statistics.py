@@ -182,14 +182,32 @@ def test_policy_plateau_compares_the_end_with_the_point_nearest_80_percent():
     assert policy_last_fifth_gain(one.head(1)) is None
 
 
+def test_the_iqm_over_terrains_is_not_moved_by_one_terrain_alone():
+    steps = (0, 80, 160, 240, 320, 400)
+    rows = [
+        {"step": step, "terrain_id": f"train-{t}", "reward": 300.0 + t, "seed": 0}
+        for step in steps
+        for t in range(8)
+    ]
+    frame = pd.DataFrame(rows)
+    frame.loc[(frame.step == 320) & (frame.terrain_id == "train-5"), "reward"] = -600.0  # one swing
+    assert policy_last_fifth_gain(evaluation_means(frame)) > 40.0
+    assert policy_last_fifth_gain(evaluation_means(frame, "iqm")) == pytest.approx(
+        1 / 3.025, rel=1e-3
+    )  # 302.5 -> 303.5
+    with pytest.raises(ValueError, match="unknown aggregate 'median'; valid ones are mean, iqm"):
+        evaluation_means(frame, "median")
+
+
 def test_summary_gives_the_policy_plateau_per_method_with_its_seeds():
     text = summary_markdown(
         episodes({"none": 0.0, "embedding": 5.0}),
         evaluation_curves=evaluation_points({"none": [1.0, 3.0, -2.0], "embedding": [0.5, 0.5, 0.5]}),
     )
     assert "## The policy's own return (evaluation curves)" in text
-    assert "| ARS | No-Context | 3 | 100.0 → 100.7 | +0.7% | +1.0% [-2.0%, +3.0%] |" in text
-    assert "| ARS | LANCAR (Embedding) | 3 | 100.0 → 100.5 | +0.5% | +0.5% [+0.5%, +0.5%] |" in text
+    assert "| ARS | No-Context | mean | 3 | 100.0 → 100.7 | +0.7% | +1.0% [-2.0%, +3.0%] |" in text
+    assert "| ARS | LANCAR (Embedding) | mean | 3 | 100.0 → 100.5 | +0.5% | +0.5% [+0.5%, +0.5%] |" in text
+    assert "| ARS | No-Context | IQM | 3 |" in text
 
 
 def test_evaluation_curves_figure_draws_a_line_per_method(tmp_path):
