@@ -41,7 +41,7 @@ from lancar_bench.evaluation_curve import EvaluationCurve, evaluation_curve_text
 from lancar_bench.layout import AGENTS_DIR, CONFIG_FILE, CURVE_FILE, EVALUATION_CURVE_FILE
 from lancar_bench.presets import check_preset
 from lancar_bench.reporting.statistics import evaluation_means, last_fifth_points, policy_last_fifth_gain
-from lancar_bench.training import TrainingEnvFactory, build_backbone, load_agent
+from lancar_bench.training import TrainingEnvFactory, build_backbone, curve_cells, load_agent
 
 
 class ReachedStop(Exception):  # noqa: N818 - a signal, not an error
@@ -68,12 +68,6 @@ def saved_curve_rows(folder: Path) -> list[tuple[str, str, str]]:
         return [(r["step"], r["episodes"], r["mean_episode_reward"]) for r in csv.DictReader(stream)]
 
 
-def written(row) -> tuple[str, str, str]:
-    """A training-curve row as ``training.write_curve`` writes it."""
-    reward = "" if row.mean_episode_reward is None else f"{row.mean_episode_reward:.6g}"
-    return (str(row.steps), str(row.episodes), reward)
-
-
 def retrain(folder: Path, until: float) -> dict:
     """Train the agent of ``folder`` again with its curve, checking that it is the same computation."""
     saved_agent, saved = load_agent(folder)
@@ -93,7 +87,7 @@ def retrain(folder: Path, until: float) -> dict:
         except ReachedStop:
             pass
         expected = saved_curve_rows(folder)
-        mine = [written(row) for row in rows]
+        mine = [curve_cells(row) for row in rows]
         if mine != expected[: len(mine)] or (stop is None and len(mine) != len(expected)):
             first = next(
                 (i for i, (a, b) in enumerate(zip(mine, expected, strict=False)) if a != b), len(mine)

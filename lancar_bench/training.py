@@ -161,8 +161,13 @@ def write_curve(path: Path, rows: list[Any]) -> None:
         writer = csv.writer(stream)
         writer.writerow(CURVE_COLUMNS)
         for row in rows:
-            reward = "" if row.mean_episode_reward is None else f"{row.mean_episode_reward:.6g}"
-            writer.writerow([row.steps, row.episodes, reward, f"{row.wall_seconds:.3f}"])
+            writer.writerow([*curve_cells(row), f"{row.wall_seconds:.3f}"])
+
+
+def curve_cells(row: Any) -> tuple[str, str, str]:
+    """``step, episodes, mean_episode_reward`` of a training-curve row, as the CSV holds them."""
+    reward = "" if row.mean_episode_reward is None else f"{row.mean_episode_reward:.6g}"
+    return (str(row.steps), str(row.episodes), reward)
 
 
 def build_backbone(config: TrainingConfig) -> Any:

@@ -208,22 +208,31 @@ def _plateau_section(curves: pd.DataFrame) -> list[str]:
         "| Backbone | Method | seeds | last-fifth gain (mean curve) | per seed: median [lowest, highest] |",
         "|---|---|---|---|---|",
     ]
-    for backbone in ordered(BACKBONES, curves["backbone"]):
-        for method in ordered(METHODS, curves["method"]):
-            part = curves[(curves.backbone == backbone) & (curves.method == method)]
-            if part.empty:
-                continue
-            gain = last_fifth_gain(part)
-            shown = "–" if gain is None else f"{gain:+.1f}%"
-            seeds = [g for _, one in part.groupby("seed") if (g := last_fifth_gain(one)) is not None]
-            per_seed = (
-                f"{statistics.median(seeds):+.1f}% [{min(seeds):+.1f}%, {max(seeds):+.1f}%]" if seeds else "–"
-            )
-            lines.append(
-                f"| {backbone_label(backbone)} | {method_label(method)} | {part.seed.nunique()} | {shown} "
-                f"| {per_seed} |"
-            )
+    for backbone, method, part in _by_backbone_and_method(curves):
+        gain = last_fifth_gain(part)
+        shown = "–" if gain is None else f"{gain:+.1f}%"
+        seeds = [g for _, one in part.groupby("seed") if (g := last_fifth_gain(one)) is not None]
+        lines.append(
+            f"| {backbone_label(backbone)} | {method_label(method)} | {part.seed.nunique()} | {shown} "
+            f"| {_median_range(seeds)} |"
+        )
     return lines
+
+
+def _by_backbone_and_method(frame: pd.DataFrame):
+    """``(backbone, method, rows)`` for every pair present in ``frame``, in table order."""
+    for backbone in ordered(BACKBONES, frame["backbone"]):
+        for method in ordered(METHODS, frame["method"]):
+            part = frame[(frame.backbone == backbone) & (frame.method == method)]
+            if not part.empty:
+                yield backbone, method, part
+
+
+def _median_range(gains: list[float]) -> str:
+    """Per-seed gains as ``median [lowest, highest]`` ("–" without any)."""
+    if not gains:
+        return "–"
+    return f"{statistics.median(gains):+.1f}% [{min(gains):+.1f}%, {max(gains):+.1f}%]"
 
 
 def _policy_plateau_section(points: pd.DataFrame) -> list[str]:
@@ -244,27 +253,20 @@ def _policy_plateau_section(points: pd.DataFrame) -> list[str]:
         "| last-fifth gain (mean over seeds) | per seed: median [lowest, highest] |",
         "|---|---|---|---|---|---|---|",
     ]
-    for backbone in ordered(BACKBONES, points["backbone"]):
-        for method in ordered(METHODS, points["method"]):
-            part = points[(points.backbone == backbone) & (points.method == method)]
-            if part.empty:
-                continue
-            for aggregate in TERRAIN_AGGREGATES:
-                lines.append(_policy_plateau_row(part, aggregate))
+    for backbone, method, part in _by_backbone_and_method(points):
+        lines += [_policy_plateau_row(backbone, method, part, aggregate) for aggregate in TERRAIN_AGGREGATES]
     return lines
 
 
-def _policy_plateau_row(part: pd.DataFrame, aggregate: str) -> str:
+def _policy_plateau_row(backbone: str, method: str, part: pd.DataFrame, aggregate: str) -> str:
     means = evaluation_means(part, aggregate)
     mean = mean_evaluation_curve(means)
     gain = policy_last_fifth_gain(mean)
     seeds = [g for _, one in means.groupby("seed") if (g := policy_last_fifth_gain(one)) is not None]
     ends = last_fifth_points(mean)
-    per_seed = f"{statistics.median(seeds):+.1f}% [{min(seeds):+.1f}%, {max(seeds):+.1f}%]" if seeds else "–"
-    backbone, method = part.backbone.iloc[0], part.method.iloc[0]
     label = "IQM" if aggregate == "iqm" else aggregate
     shown_ends = "–" if ends is None else f"{ends[0].reward:.1f} → {ends[1].reward:.1f}"
     return (
         f"| {backbone_label(backbone)} | {method_label(method)} | {label} | {means.seed.nunique()} "
-        f"| {shown_ends} | {'–' if gain is None else f'{gain:+.1f}%'} | {per_seed} |"
+        f"| {shown_ends} | {'–' if gain is None else f'{gain:+.1f}%'} | {_median_range(seeds)} |"
     )
