@@ -37,10 +37,14 @@ class RunConfig:
     train_steps: dict[str, int] = field(default_factory=dict)
     episode_steps: int = 0
     evaluation_seed_base: int = EVALUATION_SEED_BASE
+    curve_points: int | None = None
+    """Evaluation-curve points per agent; None: the preset's."""
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
+        """JSON-ready form (``curve_points`` only when set, so runs made before it keep their hash)."""
         data = asdict(self)
+        if self.curve_points is None:
+            del data["curve_points"]
         data["cases"], data["methods"] = list(self.cases), list(self.methods)
         data["backbones"], data["seeds"] = list(self.backbones), list(self.seeds)
         return data
@@ -122,6 +126,7 @@ def resolve_run_config(
     translator: str = "lexicon",
     train_steps: int | None = None,
     episode_steps: int | None = None,
+    curve_points: int | None = None,
 ) -> RunConfig:
     """Validate every name against the registry and the scenario; fill the defaults."""
     pack = load_scenario(scenario)
@@ -142,6 +147,8 @@ def resolve_run_config(
             raise LancarError(f"{label} {', '.join(duplicates)} given more than once")
     if seeds < 1 or episodes < 1:
         raise LancarError(f"--seeds and --episodes must be at least 1, got {seeds} and {episodes}")
+    if curve_points is not None and curve_points < 0:
+        raise LancarError(f"curve points must be 0 (no evaluation curve) or more, got {curve_points}")
     limit = int(episode_steps) if episode_steps else int(table["episode_steps"])
     steps = {b: int(train_steps) for b in chosen_backbones} if train_steps else {}
     return RunConfig(
@@ -155,6 +162,7 @@ def resolve_run_config(
         translator=translator,
         train_steps=steps,
         episode_steps=limit,
+        curve_points=None if curve_points is None else int(curve_points),
     )
 
 

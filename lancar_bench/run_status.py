@@ -14,6 +14,7 @@ from lancar_bench.layout import CONFIG_FILE
 from lancar_bench.matrix import eval_cells, train_cells
 from lancar_bench.run_lock import is_locked, lock_holder
 from lancar_bench.store import RunStore, config_from_record
+from lancar_bench.timing import curve_seconds
 
 
 @dataclass(frozen=True)
@@ -28,11 +29,13 @@ class Progress:
     env_steps: int
     timed: int
     """How many of the done tasks recorded a timing."""
+    curve_seconds: float = 0.0
+    """Summed wall time the done agents spent walking their evaluation curves, beside ``wall_seconds``."""
 
     @property
     def mean_seconds(self) -> float | None:
-        """Mean wall time of a timed task."""
-        return self.wall_seconds / self.timed if self.timed else None
+        """Mean wall time of a timed task, its evaluation curve included."""
+        return (self.wall_seconds + self.curve_seconds) / self.timed if self.timed else None
 
     @property
     def steps_per_second(self) -> float | None:
@@ -78,10 +81,10 @@ def run_status(root: Path) -> RunStatus:
 
     agent_times = [_timing(store.agent_dir(a) / CONFIG_FILE, "timing") for a in agents if store.agent_done(a)]
     cell_times = [_timing(store.cell_timing_path(c)) for c in cells if store.cell_done(c)]
-    agent_progress = _progress(
+    agent_progress = task_progress(
         agent_times, len(agents), sum(a.key in failures for a in agents if not store.agent_done(a))
     )
-    cell_progress = _progress(
+    cell_progress = task_progress(
         cell_times, len(cells), sum(c.key in failures for c in cells if not store.cell_done(c))
     )
     workers = int(record.get("workers", 1)) or 1
@@ -100,7 +103,12 @@ def run_status(root: Path) -> RunStatus:
     )
 
 
-def _progress(times: list[dict[str, Any] | None], total: int, failed: int) -> Progress:
+def task_progress(times: list[dict[str, Any] | None], total: int, failed: int) -> Progress:
+    """Counts and summed timings of ``total`` tasks from the timing records of the done ones.
+
+    ``times`` holds one record per done task (None where it recorded none); an agent's record may
+    nest its evaluation curve's timing under ``evaluation_curve``.
+    """
     timed = [t for t in times if t and t.get("wall_seconds")]
     return Progress(
         done=len(times),
@@ -109,6 +117,7 @@ def _progress(times: list[dict[str, Any] | None], total: int, failed: int) -> Pr
         wall_seconds=float(sum(t["wall_seconds"] for t in timed)),
         env_steps=int(sum(t.get("env_steps", 0) for t in timed)),
         timed=len(timed),
+        curve_seconds=sum(curve_seconds(t) for t in timed),
     )
 
 
@@ -159,9 +168,12 @@ def cost_line(root: Path) -> str:
     for name, progress in (("agents", status.agents), ("cells", status.cells)):
         if progress.timed:
             rate = progress.steps_per_second
+            curve_hours = progress.curve_seconds / 3600
+            curves = f" + {curve_hours:.2f} on their evaluation curves" if progress.curve_seconds else ""
             parts.append(
                 f"{progress.timed} {name} in {progress.wall_seconds / 3600:.2f} core-hours"
                 + (f" ({rate:.0f} env steps/s)" if rate else "")
+                + curves
             )
     if not parts:
         return "cost: no timings recorded (a run made before they were)"

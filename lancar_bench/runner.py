@@ -31,7 +31,7 @@ from lancar_bench.run_translations import Table, prepare_translations, uses_tran
 from lancar_bench.scheduling import evaluation_seconds, training_seconds
 from lancar_bench.shared_training import training_fingerprint, twin_files
 from lancar_bench.store import RunStore, read_folder, write_folder
-from lancar_bench.timing import timing_record
+from lancar_bench.timing import task_seconds, timing_record
 from lancar_bench.training import load_agent, resolve_config, train
 
 DEFAULT_RETRIES = 2
@@ -64,6 +64,7 @@ def training_config_for(config: RunConfig, cell: TrainCell, translations: Table 
         scenario=config.scenario,
         train_steps=config.train_steps.get(cell.backbone),
         episode_steps=config.episode_steps or None,  # 0: the preset's
+        curve_points=config.curve_points,
         n_envs=1,  # the executor already uses every core; nested workers would oversubscribe
         encoder_options=options,
     )
@@ -346,7 +347,7 @@ class MatrixRun:
             result: Timed = finished.value
             self.store.commit_agent(cell, result.value)
             self.outcome.trained.append(cell.key)
-            seconds = result.timing.get("wall_seconds")
+            seconds = task_seconds(result.timing)
             self.submit_evaluations(cell, result.value)
             self.notify(kind, self.done, self.total, cell.key, seconds)
             self.commit_twins(cell, result.value)

@@ -20,3 +20,14 @@ def timing_record(seconds: float, env_steps: int) -> dict[str, Any]:
         "steps_per_second": round(env_steps / seconds, 1) if seconds > 0 else None,
         "host": host_description(),
     }
+
+
+def curve_seconds(timing: dict[str, Any]) -> float:
+    """Seconds an agent's timing record spent on its evaluation curve (0 without one)."""
+    return float((timing.get("evaluation_curve") or {}).get("wall_seconds") or 0.0)
+
+
+def task_seconds(timing: dict[str, Any]) -> float | None:
+    """How long a task took in all: its wall time and, for an agent, its evaluation curve's."""
+    seconds = timing.get("wall_seconds")
+    return None if seconds is None else float(seconds) + curve_seconds(timing)

@@ -49,6 +49,14 @@ def run(
     episode_steps: Annotated[
         int | None, typer.Option("--episode-steps", min=1, help="Override the preset.")
     ] = None,
+    curve_points: Annotated[
+        int | None,
+        typer.Option(
+            "--curve-points",
+            min=0,
+            help="Each agent's evaluation-curve points (default: the preset's; 0: none).",
+        ),
+    ] = None,
     executor: Annotated[
         str, typer.Option("--executor", help="Where tasks run: local (worker processes) or ray.")
     ] = "local",
@@ -85,6 +93,7 @@ def run(
         translator=translator,
         train_steps=train_steps,
         episode_steps=episode_steps,
+        curve_points=curve_points,
     )
     check_executor(executor, ray_address)  # before anything is printed or written
     if tensorboard is not None:

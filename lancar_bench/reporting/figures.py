@@ -57,6 +57,26 @@ def _mean_line(ax, x: pd.Series, mean: pd.Series, spread: pd.Series, seeds: int,
         )
 
 
+def _backbone_panels(backbones: list[str], rows: int = 1):
+    """Headless pyplot, and a figure of ``rows`` × one panel per backbone (``axes[row][column]``)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(
+        rows, len(backbones), figsize=(4.5 * len(backbones), 3.4 * rows), squeeze=False
+    )
+    return plt, figure, axes
+
+
+def _save(plt, figure, path: Path) -> Path:
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
+
+
 def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
     """``training_curves.png`` (a panel per backbone, a line per method) and per-seed figures.
 
@@ -65,11 +85,6 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
     With several seeds a method's line is the mean over seeds and its band spans ±1 standard
     deviation over seeds at each logged step.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     if curves.empty:
         return []
     out_dir = Path(out_dir)
@@ -77,7 +92,7 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
     written = []
     backbones = ordered(BACKBONES, curves.backbone)
     methods = ordered(METHODS, curves.method)
-    figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
+    plt, figure, axes = _backbone_panels(backbones)
     for column, backbone in enumerate(backbones):
         ax = axes[0][column]
         for method in methods:
@@ -96,49 +111,42 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
         ax.legend(fontsize=7)
     if curves.seed.nunique() > 1:
         figure.suptitle("mean over seeds, band ±1 std", fontsize=8)
-    figure.tight_layout()
-    combined = out_dir / "training_curves.png"
-    figure.savefig(combined, dpi=110)
-    plt.close(figure)
-    return [combined, *written]
+    return [_save(plt, figure, out_dir / "training_curves.png"), *written]
+
+
+EVALUATION_CURVE_ROWS = {"mean": "mean over training terrains", "iqm": "IQM over training terrains"}
+"""The rows of ``evaluation_curves.png``: how a point's episodes on the terrains are aggregated."""
 
 
 def plot_evaluation_curves(points: pd.DataFrame, out_dir: Path) -> list[Path]:
     """``evaluation_curves.png``: the policy's own return during training, a panel per backbone.
 
-    A line per method: the mean over seeds of the policy's mean return over the training terrains
-    at each point of its evaluation curve (:mod:`lancar_bench.evaluation_curve`), band ±1 std over seeds.
+    A line per method: the mean over seeds of the policy's return on the training terrains at each
+    point of its evaluation curve (:mod:`lancar_bench.evaluation_curve`), band ±1 std over seeds.
+    The top row aggregates a point's terrains by their mean, the bottom row by their IQM, which one
+    terrain's swing cannot move alone (``summary.md`` reads the plateau on both).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     if points.empty:
         return []
     backbones = ordered(BACKBONES, points.backbone)
-    figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
-    for column, backbone in enumerate(backbones):
-        ax = axes[0][column]
-        for method in ordered(METHODS, points.method):
-            part = points[(points.backbone == backbone) & (points.method == method)]
-            if part.empty:
-                continue
-            mean = mean_evaluation_curve(evaluation_means(part))
-            _mean_line(ax, mean["step"], mean["reward"], mean["std"], part.seed.nunique(), method)
-        ax.axvline(
-            0.8 * points[points.backbone == backbone].step.max(), color="grey", linewidth=0.6, linestyle=":"
-        )
-        ax.set(title=backbone_label(backbone), xlabel="environment steps")
-        if column == 0:
-            ax.set_ylabel("policy's return, training terrains")
-        ax.legend(fontsize=7)
+    plt, figure, axes = _backbone_panels(backbones, rows=len(EVALUATION_CURVE_ROWS))
+    for row, (aggregate, label) in enumerate(EVALUATION_CURVE_ROWS.items()):
+        for column, backbone in enumerate(backbones):
+            ax = axes[row][column]
+            for method in ordered(METHODS, points.method):
+                part = points[(points.backbone == backbone) & (points.method == method)]
+                if part.empty:
+                    continue
+                mean = mean_evaluation_curve(evaluation_means(part, over_terrains=aggregate))
+                _mean_line(ax, mean["step"], mean["reward"], mean["std"], part.seed.nunique(), method)
+            end = points[points.backbone == backbone].step.max()
+            ax.axvline(0.8 * end, color="grey", linewidth=0.6, linestyle=":")
+            ax.set(title=f"{backbone_label(backbone)}: {label}", xlabel="environment steps")
+            if column == 0:
+                ax.set_ylabel("policy's return")
+            ax.legend(fontsize=7)
     figure.suptitle("the policy itself during training: mean over seeds, ±1 std; dotted: 80%", fontsize=8)
-    figure.tight_layout()
-    path = Path(out_dir) / "evaluation_curves.png"
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return [path]
+    return [_save(plt, figure, Path(out_dir) / "evaluation_curves.png")]
 
 
 def _per_seed_figure(plt, part: pd.DataFrame, backbone: str, method: str, out_dir: Path) -> Path:
@@ -151,11 +159,7 @@ def _per_seed_figure(plt, part: pd.DataFrame, backbone: str, method: str, out_di
         ylabel="mean episode reward",
     )
     single_ax.legend(fontsize=7)
-    single.tight_layout()
-    path = out_dir / "figures" / f"training_curve__{backbone}__{method}.png"
-    single.savefig(path, dpi=110)
-    plt.close(single)
-    return path
+    return _save(plt, single, out_dir / "figures" / f"training_curve__{backbone}__{method}.png")
 
 
 def plot_aggregates(episodes: pd.DataFrame, out_dir: Path) -> list[Path]:
@@ -164,18 +168,13 @@ def plot_aggregates(episodes: pd.DataFrame, out_dir: Path) -> list[Path]:
     One panel per backbone; intervals from the stratified bootstrap over training seeds
     (:mod:`lancar_bench.reporting.statistics`).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     if episodes.empty or "seed" not in episodes.columns:
         return []
     data = normalise_results(episodes)
     backbones = ordered(BACKBONES, data.backbone)
     methods = ordered(METHODS, data.method)
     groups = case_groups(data)
-    figure, axes = plt.subplots(1, len(backbones), figsize=(4.5 * len(backbones), 3.4), squeeze=False)
+    plt, figure, axes = _backbone_panels(backbones)
     for column, backbone in enumerate(backbones):
         ax = axes[0][column]
         for offset, (label, cases) in enumerate(groups):
@@ -199,8 +198,4 @@ def plot_aggregates(episodes: pd.DataFrame, out_dir: Path) -> list[Path]:
     figure.suptitle(
         f"mean over cases and {data.seed.nunique()} seed(s); bars: 95% stratified bootstrap CI", fontsize=8
     )
-    figure.tight_layout()
-    path = Path(out_dir) / "aggregates.png"
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return [path]
+    return [_save(plt, figure, Path(out_dir) / "aggregates.png")]

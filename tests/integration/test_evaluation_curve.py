@@ -89,6 +89,27 @@ def test_cli_train_writes_the_curve_the_user_asks_for(tmp_path, cli):
     assert not (tmp_path / "other").exists()
 
 
+def test_cli_run_gives_every_agent_its_curve_and_reports_it(tmp_path, cli):
+    """``run --curve-points``: curves for trained agents and their twins, the summary's section and
+    figure, the curves' time in the cost; a resume asking for other points is refused."""
+    out = tmp_path / "run"
+    matrix = ("--preset", "smoke", "--backbones", "ars", "--cases", "A", "--methods", "none,embedding,oracle")
+    made = cli("run", *matrix, "--episodes", "1", "--workers", "2", "--curve-points", "2", "--out", str(out))
+    assert made.returncode == 0, made.stderr
+    agents = out / "agents"
+    for key in ("none__ars__s0", "embedding__ars__s0", "oracle__ars__s0"):
+        rows = read_csv(agents / key / "evaluation_curve.csv")
+        steps = sorted({int(row["step"]) for row in rows})
+        assert len(rows) == 3 * 8 and len(steps) == 3 and steps[0] == 0 and steps[-1] == 3200
+    twin = (agents / "oracle__ars__s0" / "evaluation_curve.csv").read_text()
+    assert twin == (agents / "embedding__ars__s0" / "evaluation_curve.csv").read_text()
+    assert "## The policy's own return (evaluation curves)" in (out / "summary.md").read_text()
+    assert (out / "evaluation_curves.png").stat().st_size > 0
+    assert " on their evaluation curves" in cli("table", str(out)).stdout
+    again = cli("run", *matrix, "--episodes", "1", "--curve-points", "0", "--out", str(out), "--resume")
+    assert again.returncode == 2 and "curve_points: 2 (saved) vs 0 (now)" in again.stderr
+
+
 @pytest.mark.slow
 def test_the_retrofit_trains_a_runs_agents_again_checks_them_and_writes_their_curves(tmp_path, cli):
     """benchmarks/evaluation_curves.py on a real smoke run: curves for agents made without them."""

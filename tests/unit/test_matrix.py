@@ -31,6 +31,7 @@ def test_selected_names_keep_their_order():
         ({"preset": "huge"}, LancarError, "unknown preset 'huge'"),
         ({"cases": "A,A"}, LancarError, "case A given more than once"),
         ({"seeds": 0}, LancarError, "at least 1"),
+        ({"curve_points": -1}, LancarError, "curve points must be 0 .* got -1"),
     ],
 )
 def test_bad_names_are_refused_with_the_valid_ones(kwargs, error, message):
@@ -44,3 +45,11 @@ def test_config_hash_is_stable_and_names_what_differs():
     c = resolve_run_config(episodes=8)
     assert c.config_hash != a.config_hash
     assert c.differences(a) == ["episodes: 16 (saved) vs 8 (now)"]
+
+
+def test_curve_points_join_the_configuration_only_when_given_so_earlier_runs_keep_their_hash():
+    preset = resolve_run_config()
+    assert "curve_points" not in preset.as_dict() and preset.curve_points is None
+    asked = resolve_run_config(curve_points=3)
+    assert asked.as_dict()["curve_points"] == 3 and asked.config_hash != preset.config_hash
+    assert asked.differences(resolve_run_config(curve_points=0)) == ["curve_points: 0 (saved) vs 3 (now)"]
