@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from lancar_bench.errors import LancarError
-from lancar_bench.presets import check_preset
+from lancar_bench.presets import check_curve_points, check_preset
 from lancar_bench.registry import load_scenario, resolve
 from lancar_bench.seeds import EVALUATION_SEED_BASE
 
@@ -147,8 +147,6 @@ def resolve_run_config(
             raise LancarError(f"{label} {', '.join(duplicates)} given more than once")
     if seeds < 1 or episodes < 1:
         raise LancarError(f"--seeds and --episodes must be at least 1, got {seeds} and {episodes}")
-    if curve_points is not None and curve_points < 0:
-        raise LancarError(f"curve points must be 0 (no evaluation curve) or more, got {curve_points}")
     limit = int(episode_steps) if episode_steps else int(table["episode_steps"])
     steps = {b: int(train_steps) for b in chosen_backbones} if train_steps else {}
     return RunConfig(
@@ -162,7 +160,7 @@ def resolve_run_config(
         translator=translator,
         train_steps=steps,
         episode_steps=limit,
-        curve_points=None if curve_points is None else int(curve_points),
+        curve_points=None if curve_points is None else check_curve_points(int(curve_points)),
     )
 
 

@@ -16,3 +16,10 @@ def check_preset(name: str) -> dict[str, Any]:
     if name not in PRESETS:
         raise LancarError(f"unknown preset {name!r}; valid presets are {', '.join(PRESETS)}")
     return PRESETS[name]
+
+
+def check_curve_points(points: int) -> int:
+    """An evaluation curve's point count (0: no curve); a negative count is refused."""
+    if points < 0:
+        raise LancarError(f"curve points must be 0 (no evaluation curve) or more, got {points}")
+    return points

@@ -28,7 +28,7 @@ from lancar_bench.encoders.wrapper import make_context_env
 from lancar_bench.errors import LancarError
 from lancar_bench.evaluation_curve import EvaluationCurve, write_evaluation_curve
 from lancar_bench.layout import CONFIG_FILE, CURVE_FILE, EVALUATION_CURVE_FILE
-from lancar_bench.presets import check_preset
+from lancar_bench.presets import check_curve_points, check_preset
 from lancar_bench.provenance import package_versions
 from lancar_bench.registry import load_plugin, load_scenario, resolve
 from lancar_bench.timing import timing_record
@@ -102,9 +102,7 @@ def resolve_config(
     for name, value in (("train steps", steps), ("episode steps", limit), ("n_envs", workers)):
         if value < 1:
             raise LancarError(f"{name} must be at least 1, got {value}")
-    points = int(curve_points if curve_points is not None else table.get("curve_points", 0))
-    if points < 0:
-        raise LancarError(f"curve points must be 0 (no evaluation curve) or more, got {points}")
+    points = check_curve_points(int(table.get("curve_points", 0) if curve_points is None else curve_points))
     return TrainingConfig(
         backbone=backbone,
         method=method,

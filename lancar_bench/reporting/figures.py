@@ -11,6 +11,7 @@ from lancar_bench.layout import CURVE_FILE, EVALUATION_CURVE_FILE
 from lancar_bench.matrix import TrainCell
 from lancar_bench.reporting.inputs import normalise_results
 from lancar_bench.reporting.statistics import (
+    TERRAIN_AGGREGATES,
     aggregate_interval,
     aggregate_score,
     evaluation_means,
@@ -114,10 +115,6 @@ def plot_training_curves(curves: pd.DataFrame, out_dir: Path) -> list[Path]:
     return [_save(plt, figure, out_dir / "training_curves.png"), *written]
 
 
-EVALUATION_CURVE_ROWS = {"mean": "mean over training terrains", "iqm": "IQM over training terrains"}
-"""The rows of ``evaluation_curves.png``: how a point's episodes on the terrains are aggregated."""
-
-
 def plot_evaluation_curves(points: pd.DataFrame, out_dir: Path) -> list[Path]:
     """``evaluation_curves.png``: the policy's own return during training, a panel per backbone.
 
@@ -129,8 +126,8 @@ def plot_evaluation_curves(points: pd.DataFrame, out_dir: Path) -> list[Path]:
     if points.empty:
         return []
     backbones = ordered(BACKBONES, points.backbone)
-    plt, figure, axes = _backbone_panels(backbones, rows=len(EVALUATION_CURVE_ROWS))
-    for row, (aggregate, label) in enumerate(EVALUATION_CURVE_ROWS.items()):
+    plt, figure, axes = _backbone_panels(backbones, rows=len(TERRAIN_AGGREGATES))
+    for row, (aggregate, label) in enumerate(TERRAIN_AGGREGATES.items()):
         for column, backbone in enumerate(backbones):
             ax = axes[row][column]
             for method in ordered(METHODS, points.method):
@@ -141,7 +138,8 @@ def plot_evaluation_curves(points: pd.DataFrame, out_dir: Path) -> list[Path]:
                 _mean_line(ax, mean["step"], mean["reward"], mean["std"], part.seed.nunique(), method)
             end = points[points.backbone == backbone].step.max()
             ax.axvline(0.8 * end, color="grey", linewidth=0.6, linestyle=":")
-            ax.set(title=f"{backbone_label(backbone)}: {label}", xlabel="environment steps")
+            title = f"{backbone_label(backbone)}: {label} over training terrains"
+            ax.set(title=title, xlabel="environment steps")
             if column == 0:
                 ax.set_ylabel("policy's return")
             ax.legend(fontsize=7)

@@ -25,8 +25,9 @@ CELL_BOOTSTRAP_REPS = 10_000
 """Replicates of one cell's interval over seeds (one method, backbone and case) in the tables."""
 BOOTSTRAP_SEED = 0
 CONFIDENCE = 0.95
-TERRAIN_AGGREGATES = ("mean", "iqm")
-"""How an evaluation curve's point aggregates the training terrains (:func:`evaluation_means`)."""
+TERRAIN_AGGREGATES = {"mean": "mean", "iqm": "IQM"}
+"""How an evaluation curve's point aggregates the training terrains (:func:`evaluation_means`), and
+the label tables and figures give each."""
 
 
 def score_matrix(frame: pd.DataFrame, method: str, backbone: str, cases: list[str]) -> np.ndarray | None:

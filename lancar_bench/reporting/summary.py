@@ -264,7 +264,7 @@ def _policy_plateau_row(backbone: str, method: str, part: pd.DataFrame, aggregat
     gain = policy_last_fifth_gain(mean)
     seeds = [g for _, one in means.groupby("seed") if (g := policy_last_fifth_gain(one)) is not None]
     ends = last_fifth_points(mean)
-    label = "IQM" if aggregate == "iqm" else aggregate
+    label = TERRAIN_AGGREGATES[aggregate]
     shown_ends = "–" if ends is None else f"{ends[0].reward:.1f} → {ends[1].reward:.1f}"
     return (
         f"| {backbone_label(backbone)} | {method_label(method)} | {label} | {means.seed.nunique()} "
